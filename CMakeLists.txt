@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.22)
+project(vigor_dds VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Every executable (components, tools, tests, benchmarks) lands in build/bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(VIGOR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VIGOR_BUILD_TESTS "Build tests" ON)
+option(VIGOR_BUILD_BENCHMARKS "Build benchmarks and experiments" ON)
+
+# Warnings apply to our own targets only (added by vigor_* functions), not to generated code.
+set(VIGOR_WARNINGS -Wall -Wextra -Wpedantic)
+if(VIGOR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- Dependencies: all from Debian 12 packages (see deploy/install-deps.sh) ---------------------
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(spdlog REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+if(VIGOR_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+endif()
+if(VIGOR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+include(common/cmake/vigor.cmake)
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(components)
+if(VIGOR_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,53 @@
+#pragma once
+// A child process started with fork/exec, for the launcher and for multi-process tests.
+#include <sys/types.h>
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace vigor::runtime {
+
+struct ProcessSpec {
+  std::vector<std::string> argv;            // argv[0]: a path, or a name looked up in PATH
+  std::map<std::string, std::string> env;   // added to (or replacing in) the parent's environment
+  // Called with every line the child writes to stdout or stderr (on a reader thread). Empty:
+  // the child inherits our stdout/stderr.
+  std::function<void(const std::string& line)> on_line;
+  std::string working_directory;
+};
+
+struct ExitStatus {
+  bool exited = false;  // exited normally (then `code`), otherwise killed by `signal`
+  int code = 0;
+  int signal = 0;
+  bool success() const { return exited && code == 0; }
+  std::string describe() const;
+};
+
+class ChildProcess {
+ public:
+  explicit ChildProcess(ProcessSpec spec);  // starts it; throws std::runtime_error if exec fails
+  ~ChildProcess();                          // SIGKILLs a child still running, reaps it
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  // Non-blocking; the exit status once the child has ended.
+  std::optional<ExitStatus> poll();
+  std::optional<ExitStatus> wait_for(std::chrono::milliseconds timeout);
+  void send_signal(int sig);
+  // SIGTERM, then SIGKILL after `grace`; returns the exit status.
+  ExitStatus stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<ExitStatus> status_;
+  std::thread reader_;
+};
+
+}  // namespace vigor::runtime

@@ -1,0 +1,144 @@
+#include "vigor/runtime/process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace vigor::runtime {
+
+std::string ExitStatus::describe() const {
+  if (exited) return "exit code " + std::to_string(code);
+  return std::string("killed by signal ") + std::to_string(signal) + " (" + strsignal(signal) + ")";
+}
+
+ChildProcess::ChildProcess(ProcessSpec spec) {
+  if (spec.argv.empty()) throw std::runtime_error("ChildProcess: empty argv");
+  // Build everything the child needs before fork: only async-signal-safe calls after it.
+  std::map<std::string, std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv(*e);
+    const auto eq = kv.find('=');
+    if (eq != std::string::npos) env[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  for (const auto& [k, v] : spec.env) env[k] = v;
+  std::vector<std::string> env_strings;
+  for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
+  std::vector<char*> envp;
+  for (auto& s : env_strings) envp.push_back(s.data());
+  envp.push_back(nullptr);
+  std::vector<char*> argv;
+  for (auto& a : spec.argv) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  int out_pipe[2] = {-1, -1};
+  if (spec.on_line && pipe2(out_pipe, O_CLOEXEC) != 0) {
+    throw std::runtime_error(std::string("pipe: ") + strerror(errno));
+  }
+  int exec_error_pipe[2];
+  if (pipe2(exec_error_pipe, O_CLOEXEC) != 0) {
+    throw std::runtime_error(std::string("pipe: ") + strerror(errno));
+  }
+
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error(std::string("fork: ") + strerror(errno));
+  if (pid_ == 0) {
+    // Signals blocked by StopSignal in the parent must not stay blocked in the child.
+    sigset_t none;
+    sigemptyset(&none);
+    pthread_sigmask(SIG_SETMASK, &none, nullptr);
+    setpgid(0, 0);  // own process group: a terminal's Ctrl-C goes to the launcher only
+    if (out_pipe[1] >= 0) {
+      dup2(out_pipe[1], STDOUT_FILENO);
+      dup2(out_pipe[1], STDERR_FILENO);
+    }
+    if (!spec.working_directory.empty() && chdir(spec.working_directory.c_str()) != 0) _exit(127);
+    execvpe(argv[0], argv.data(), envp.data());
+    const int err = errno;
+    ssize_t ignored = write(exec_error_pipe[1], &err, sizeof err);
+    (void)ignored;
+    _exit(127);
+  }
+  close(exec_error_pipe[1]);
+  int err = 0;
+  const ssize_t n = read(exec_error_pipe[0], &err, sizeof err);
+  close(exec_error_pipe[0]);
+  if (n == sizeof err) {
+    waitpid(pid_, nullptr, 0);
+    if (out_pipe[0] >= 0) {
+      close(out_pipe[0]);
+      close(out_pipe[1]);
+    }
+    throw std::runtime_error("cannot start '" + spec.argv[0] + "': " + strerror(err));
+  }
+  if (out_pipe[0] >= 0) {
+    close(out_pipe[1]);
+    reader_ = std::thread([fd = out_pipe[0], on_line = spec.on_line] {
+      std::string buffer;
+      char chunk[4096];
+      for (;;) {
+        const ssize_t got = read(fd, chunk, sizeof chunk);
+        if (got < 0 && errno == EINTR) continue;
+        if (got <= 0) break;
+        buffer.append(chunk, static_cast<size_t>(got));
+        for (size_t nl; (nl = buffer.find('\n')) != std::string::npos;) {
+          on_line(buffer.substr(0, nl));
+          buffer.erase(0, nl + 1);
+        }
+      }
+      if (!buffer.empty()) on_line(buffer);
+      close(fd);
+    });
+  }
+}
+
+ChildProcess::~ChildProcess() {
+  if (!poll()) {
+    ::kill(pid_, SIGKILL);
+    wait_for(std::chrono::milliseconds(5000));
+  }
+  if (reader_.joinable()) reader_.join();
+}
+
+std::optional<ExitStatus> ChildProcess::poll() {
+  if (status_) return status_;
+  int raw = 0;
+  const pid_t r = waitpid(pid_, &raw, WNOHANG);
+  if (r != pid_) return std::nullopt;
+  ExitStatus s;
+  if (WIFEXITED(raw)) {
+    s.exited = true;
+    s.code = WEXITSTATUS(raw);
+  } else if (WIFSIGNALED(raw)) {
+    s.signal = WTERMSIG(raw);
+  }
+  status_ = s;
+  return status_;
+}
+
+std::optional<ExitStatus> ChildProcess::wait_for(std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (auto s = poll()) return s;
+    if (std::chrono::steady_clock::now() >= until) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void ChildProcess::send_signal(int sig) {
+  if (!poll()) ::kill(pid_, sig);
+}
+
+ExitStatus ChildProcess::stop(std::chrono::milliseconds grace) {
+  send_signal(SIGTERM);
+  if (auto s = wait_for(grace)) return *s;
+  send_signal(SIGKILL);
+  return wait_for(std::chrono::milliseconds(5000)).value_or(ExitStatus{});
+}
+
+}  // namespace vigor::runtime

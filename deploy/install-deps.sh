@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs, from Debian 12's archive, whatever VIGOR-DDS needs to build, test and run that is not
+# there yet. Needs root (apt-get); does nothing when everything is present.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake git pkg-config
+  # middleware and code generation
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # maths, vision, robotics
+  libeigen3-dev libopencv-dev liborocos-kdl-dev
+  # cameras: Aravis (its .pc needs libusb) and its tools
+  libaravis-dev libusb-1.0-0-dev aravis-tools-cli
+  # configuration, command line, logging, compression
+  libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libzstd-dev liblz4-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # two-host tests (network namespaces, link cuts, loss) and the MCAP cross-check (node, npm)
+  iproute2 nftables procps nodejs npm
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: needs root to run apt-get (missing: ${missing[*]})" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The test command of the README: installs what is missing, builds, runs every test.
+# Usage: deploy/test.sh [ctest args...]   e.g. deploy/test.sh -L safety
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/deploy/install-deps.sh"
+"$root/deploy/build.sh"
+# A process killed with SIGKILL leaves Fast DDS shared-memory files behind (Fast-DDS #2003).
+fastdds shm clean >/dev/null 2>&1 || true
+cd "$root/build"
+ctest --output-on-failure --timeout 600 -j"${VIGOR_JOBS:-2}" "$@"

@@ -1,0 +1,1 @@
+vigor_add_gtest(test_parameters SOURCES test_parameters.cpp DEPS vigor_parameters LABELS unit)

@@ -1,0 +1,1 @@
+vigor_add_library(vigor_test_support)
