@@ -1,0 +1,215 @@
+#include "vigor/launch/launcher.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <thread>
+
+#include "vigor/runtime/process.hpp"
+#include "vigor/runtime/stop_signal.hpp"
+#include "vigor/runtime/subscriber.hpp"
+
+namespace vigor::launch {
+
+using vigor::runtime::ChildProcess;
+using vigor::runtime::ExitStatus;
+using vigor::runtime::StopSignal;
+
+namespace {
+
+std::mutex g_output_mutex;
+
+std::string resolve_command(const std::string& command, const std::string& bin_dir) {
+  if (command.find('/') != std::string::npos) return command;
+  const auto local = std::filesystem::path(bin_dir) / command;
+  if (std::filesystem::exists(local)) return local.string();
+  return command;  // execvpe looks it up in PATH
+}
+
+struct Running {
+  const ProcessEntry* entry = nullptr;
+  std::unique_ptr<ChildProcess> child;
+  int restarts = 0;
+};
+
+class Launch {
+ public:
+  Launch(const LaunchFile& file, const LaunchOptions& options) : file_(file), options_(options) {
+    domain_ = options.domain_id >= 0 ? options.domain_id
+                                     : file.domain_id.value_or(runtime::resolve_domain_id(-1));
+    participant_ = std::make_unique<runtime::Participant>(
+        runtime::ParticipantOptions{"vigor_launch", domain_, options.dds_profiles,
+                                    "vigor_participant"});
+    health_ = std::make_unique<runtime::Subscriber<msg::Health>>(
+        *participant_, "health", runtime::QosKind::kLatched,
+        [this](const msg::Health& h, const runtime::SampleMeta&) {
+          std::lock_guard lock(mutex_);
+          alive_.insert(h.name().to_string());
+        });
+  }
+
+  int run() {
+    spdlog::info("launch '{}': {} processes on DDS domain {}", file_.name, file_.processes.size(),
+                 domain_);
+    running_.reserve(file_.processes.size());
+    for (const auto& entry : file_.processes) {
+      if (StopSignal::requested()) return stop_all("stop requested while starting", 0);
+      if (entry.start_delay_s > 0 &&
+          StopSignal::wait_for(std::chrono::duration_cast<std::chrono::nanoseconds>(
+              std::chrono::duration<double>(entry.start_delay_s)))) {
+        return stop_all("stop requested while starting", 0);
+      }
+      auto& r = running_.emplace_back();
+      r.entry = &entry;
+      if (!start(r)) return stop_all("'" + entry.name + "' could not start", 1);
+      if (!wait_ready(r)) {
+        if (auto s = r.child->poll()) {
+          if (auto code = on_exit(r, *s)) return *code;
+          continue;
+        }
+        return stop_all("'" + entry.name + "' never became ready", 1);
+      }
+    }
+    spdlog::info("launch '{}': all processes ready", file_.name);
+    return supervise();
+  }
+
+ private:
+  bool start(Running& r) {
+    const auto& e = *r.entry;
+    runtime::ProcessSpec spec;
+    spec.argv.push_back(resolve_command(e.command, options_.bin_dir));
+    spec.argv.insert(spec.argv.end(), e.args.begin(), e.args.end());
+    if (e.pass_name) {
+      spec.argv.push_back("--name");
+      spec.argv.push_back(e.name);
+    }
+    spec.env = file_.env;
+    for (const auto& [k, v] : e.env) spec.env[k] = v;
+    spec.env["VIGOR_DOMAIN_ID"] = std::to_string(domain_);
+    if (!options_.dds_profiles.empty()) spec.env["VIGOR_DDS_PROFILES"] = options_.dds_profiles;
+    const std::string prefix = "[" + e.name + "] ";
+    spec.on_line = [prefix](const std::string& line) {
+      std::lock_guard lock(g_output_mutex);
+      std::cout << prefix << line << std::endl;
+    };
+    {
+      std::lock_guard lock(mutex_);
+      alive_.erase(e.name);
+    }
+    try {
+      r.child = std::make_unique<ChildProcess>(std::move(spec));
+    } catch (const std::exception& ex) {
+      spdlog::error("{}", ex.what());
+      return false;
+    }
+    spdlog::info("started '{}' (pid {})", e.name, r.child->pid());
+    return true;
+  }
+
+  bool wait_ready(Running& r) {
+    const auto& e = *r.entry;
+    if (e.ready == Readiness::kStarted) return true;
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(e.ready_timeout_s));
+    while (std::chrono::steady_clock::now() < until) {
+      {
+        std::lock_guard lock(mutex_);
+        if (alive_.count(e.name)) {
+          spdlog::info("'{}' is ready (first heartbeat)", e.name);
+          return true;
+        }
+      }
+      if (r.child->poll()) return false;
+      if (StopSignal::wait_for(std::chrono::milliseconds(20))) return false;
+    }
+    spdlog::error("'{}' sent no heartbeat within {} s", e.name, e.ready_timeout_s);
+    return false;
+  }
+
+  int supervise() {
+    while (!StopSignal::wait_for(std::chrono::milliseconds(50))) {
+      for (auto& r : running_) {
+        if (!r.child) continue;
+        if (const auto status = r.child->poll()) {
+          if (auto code = on_exit(r, *status)) return *code;
+        }
+      }
+    }
+    return stop_all("stop requested (signal " + std::to_string(StopSignal::signal_number()) + ")",
+                    0);
+  }
+
+  // What a process's end means for the launch: its exit code if the launch is over.
+  std::optional<int> on_exit(Running& r, const ExitStatus& status) {
+    const auto& e = *r.entry;
+    if (e.completes_launch) {
+      spdlog::info("'{}' completed: {}", e.name, status.describe());
+      return stop_all("'" + e.name + "' completed", status.success() ? 0 : 1);
+    }
+    const bool restart = (e.restart == RestartPolicy::kAlways ||
+                          (e.restart == RestartPolicy::kOnFailure && !status.success())) &&
+                         r.restarts < e.max_restarts;
+    if (restart) {
+      ++r.restarts;
+      spdlog::warn("'{}' ended ({}); restart {} of {}", e.name, status.describe(), r.restarts,
+                   e.max_restarts);
+      if (start(r) && wait_ready(r)) return std::nullopt;
+      if (auto s = r.child ? r.child->poll() : std::nullopt) return on_exit(r, *s);
+      if (e.required) return stop_all("'" + e.name + "' could not be restarted", 1);
+      r.child.reset();
+      return std::nullopt;
+    }
+    if (e.required) {
+      spdlog::error("required process '{}' ended: {}", e.name, status.describe());
+      return stop_all("required process '" + e.name + "' ended", 1);
+    }
+    spdlog::warn("optional process '{}' ended: {}", e.name, status.describe());
+    r.child.reset();
+    return std::nullopt;
+  }
+
+  // Stops in reverse start order; a process that does not stop cleanly makes the result 1.
+  int stop_all(const std::string& why, int code) {
+    spdlog::info("stopping all processes: {}", why);
+    for (auto it = running_.rbegin(); it != running_.rend(); ++it) {
+      if (!it->child) continue;
+      const bool was_running = !it->child->poll().has_value();
+      const ExitStatus s = it->child->stop();
+      if (was_running) {
+        if (s.success()) {
+          spdlog::info("'{}' stopped cleanly", it->entry->name);
+        } else {
+          spdlog::warn("'{}' did not stop cleanly: {}", it->entry->name, s.describe());
+          if (code == 0) code = 1;
+        }
+      }
+    }
+    return code;
+  }
+
+  const LaunchFile& file_;
+  const LaunchOptions& options_;
+  int domain_ = 0;
+  std::unique_ptr<runtime::Participant> participant_;
+  std::unique_ptr<runtime::Subscriber<msg::Health>> health_;
+  std::mutex mutex_;
+  std::set<std::string> alive_;
+  std::vector<Running> running_;
+};
+
+}  // namespace
+
+int run_launch(const LaunchFile& file, const LaunchOptions& options) {
+  Launch launch(file, options);
+  return launch.run();
+}
+
+}  // namespace vigor::launch

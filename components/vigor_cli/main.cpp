@@ -1,0 +1,106 @@
+// `vigor`: the one command of VIGOR-DDS. `vigor launch` is built in; every other subcommand
+// `vigor NAME ...` runs the program `vigor-NAME` from the same folder (git-style), so each tool
+// stays a small program of its own (eCAL's tools are split the same way).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstring>
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "vigor/launch/launcher.hpp"
+#include "vigor/runtime/logging.hpp"
+#include "vigor/runtime/parameters.hpp"
+#include "vigor/runtime/stop_signal.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path self_dir() { return fs::canonical("/proc/self/exe").parent_path(); }
+
+// Subcommands found as vigor-NAME beside this program, with a one-line description.
+std::map<std::string, std::string> external_tools() {
+  static const std::map<std::string, std::string> known = {
+      {"topic", "list topics, echo samples, measure rates"},
+      {"record", "record topics into an MCAP file"},
+      {"play", "replay an MCAP recording"},
+      {"bag", "inspect and repair recordings (info, recover)"},
+      {"plot", "draw convergence, residual and latency plots from a recording"},
+      {"op", "operator commands: status, arm, disarm, stop, clear, jog, move-to, teach"},
+      {"track", "track a CAD model through a folder of images (offline)"},
+      {"calibrate-camera", "camera intrinsics from chessboard images"},
+  };
+  std::map<std::string, std::string> found;
+  for (const auto& entry : fs::directory_iterator(self_dir())) {
+    const std::string file = entry.path().filename().string();
+    if (file.rfind("vigor-", 0) != 0) continue;
+    const std::string name = file.substr(6);
+    found[name] = known.count(name) ? known.at(name) : "";
+  }
+  return found;
+}
+
+int launch_main(int argc, char** argv) {
+  vigor::runtime::StopSignal::install();
+  CLI::App app{"Start the processes of a launch file; stop them all on Ctrl-C or when a required "
+               "one dies. Exit code 0 only if every process stopped cleanly.",
+               "vigor launch"};
+  std::string file;
+  vigor::launch::LaunchOptions options;
+  std::string log_level = "info";
+  app.add_option("file", file, "Launch file (YAML, see docs/launch.md)")->required();
+  app.add_option("--domain", options.domain_id, "DDS domain id, overriding the file's")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--dds-profiles", options.dds_profiles, "Fast DDS XML profiles for every process");
+  app.add_option("--log-level", log_level, "Launcher log level")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  vigor::runtime::setup_logging("launch", log_level);
+  options.bin_dir = self_dir().string();
+  try {
+    const auto lf = vigor::launch::load_launch_file(file, options.bin_dir);
+    return vigor::launch::run_launch(lf, options);
+  } catch (const vigor::runtime::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}
+
+void print_usage() {
+  std::cout << "VIGOR-DDS: visually guided robots over DDS.\n\n"
+               "Usage: vigor <command> [args...]   (vigor <command> --help for details)\n\n"
+               "Commands:\n  launch              start the processes of a launch file\n";
+  for (const auto& [name, description] : external_tools()) {
+    std::cout << "  " << name << std::string(name.size() < 20 ? 20 - name.size() : 1, ' ')
+              << description << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    print_usage();
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  if (command == "launch") return launch_main(argc - 1, argv + 1);
+  const fs::path tool = self_dir() / ("vigor-" + command);
+  if (!fs::exists(tool)) {
+    std::cerr << "vigor: unknown command '" << command << "'\n\n";
+    print_usage();
+    return 2;
+  }
+  std::vector<char*> args{const_cast<char*>(tool.c_str())};
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execv(tool.c_str(), args.data());
+  std::cerr << "vigor: cannot run " << tool << ": " << strerror(errno) << "\n";
+  return 1;
+}

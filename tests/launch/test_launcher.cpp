@@ -1,0 +1,137 @@
+// `vigor launch` as a user runs it: real processes, real heartbeats over DDS.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <regex>
+
+#include "vigor/runtime/process.hpp"
+#include "vigor/test/test_env.hpp"
+
+using namespace vigor::runtime;
+using vigor::test::eventually;
+
+namespace {
+
+struct LaunchRun {
+  std::unique_ptr<ChildProcess> process;
+  std::mutex mutex;
+  std::vector<std::string> lines;
+
+  explicit LaunchRun(const std::string& launch_yaml) {
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("launch_" + std::to_string(getpid()) + "_" +
+                       std::to_string(counter()++) + ".yaml");
+    std::ofstream(path) << launch_yaml;
+    process = std::make_unique<ChildProcess>(ProcessSpec{
+        {vigor::test::bin("vigor"), "launch", path.string(), "--domain",
+         std::to_string(vigor::test::domain_id())},
+        {},
+        [this](const std::string& line) {
+          std::lock_guard lock(mutex);
+          lines.push_back(line);
+        },
+        {}});
+  }
+  static int& counter() {
+    static int c = 0;
+    return c;
+  }
+  bool saw(const std::string& text) {
+    std::lock_guard lock(mutex);
+    for (const auto& l : lines) {
+      if (l.find(text) != std::string::npos) return true;
+    }
+    return false;
+  }
+  std::vector<int> child_pids() {
+    std::lock_guard lock(mutex);
+    std::vector<int> pids;
+    const std::regex re("started '.*' \\(pid ([0-9]+)\\)");
+    for (const auto& l : lines) {
+      std::smatch m;
+      if (std::regex_search(l, m, re)) pids.push_back(std::stoi(m[1]));
+    }
+    return pids;
+  }
+  std::string all() {
+    std::lock_guard lock(mutex);
+    std::string s;
+    for (const auto& l : lines) s += l + "\n";
+    return s;
+  }
+};
+
+bool alive(int pid) { return kill(pid, 0) == 0; }
+
+std::string component(const std::string& name, const std::string& extra = "") {
+  return "  - name: " + name + "\n    command: vigor_test_component\n" + extra;
+}
+
+}  // namespace
+
+TEST(Launcher, StartsInOrderAfterHeartbeatsAndStopsCleanlyOnSigterm) {
+  LaunchRun run("processes:\n" + component("first") + component("second"));
+  ASSERT_TRUE(eventually([&] { return run.saw("all processes ready"); }, std::chrono::seconds(30)))
+      << run.all();
+  EXPECT_TRUE(run.saw("'first' is ready (first heartbeat)"));
+  EXPECT_TRUE(run.saw("'second' is ready (first heartbeat)"));
+  const auto pids = run.child_pids();
+  ASSERT_EQ(pids.size(), 2u);
+  run.process->send_signal(SIGTERM);
+  const auto status = run.process->wait_for(std::chrono::seconds(20));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(status->success()) << status->describe() << "\n" << run.all();
+  EXPECT_TRUE(run.saw("'first' stopped cleanly"));
+  EXPECT_TRUE(run.saw("'second' stopped cleanly"));
+  for (int pid : pids) EXPECT_FALSE(alive(pid)) << pid;
+}
+
+TEST(Launcher, RequiredProcessDeathStopsEverythingAndFails) {
+  LaunchRun run("processes:\n" + component("steady") +
+                component("fragile", "    args: [--set, exit_after_s=4, --set, exit_code=3]\n"));
+  const auto status = run.process->wait_for(std::chrono::seconds(30));
+  ASSERT_TRUE(status.has_value()) << run.all();
+  EXPECT_TRUE(status->exited);
+  EXPECT_NE(status->code, 0) << run.all();
+  EXPECT_TRUE(run.saw("required process 'fragile' ended: exit code 3")) << run.all();
+  EXPECT_TRUE(run.saw("'steady' stopped cleanly")) << run.all();
+  for (int pid : run.child_pids()) EXPECT_FALSE(alive(pid)) << pid;
+}
+
+TEST(Launcher, OptionalProcessIsRestartedByPolicy) {
+  LaunchRun run("processes:\n" + component("steady") +
+                component("flaky",
+                          "    required: false\n    restart: on-failure\n    max_restarts: 2\n"
+                          "    args: [--set, exit_after_s=0.5, --set, exit_code=1]\n"));
+  ASSERT_TRUE(eventually([&] { return run.saw("optional process 'flaky' ended"); },
+                         std::chrono::seconds(40)))
+      << run.all();
+  EXPECT_TRUE(run.saw("restart 1 of 2"));
+  EXPECT_TRUE(run.saw("restart 2 of 2"));
+  EXPECT_FALSE(run.process->poll().has_value()) << "an optional death must not end the launch";
+  run.process->send_signal(SIGINT);
+  const auto status = run.process->wait_for(std::chrono::seconds(20));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(status->success()) << status->describe() << "\n" << run.all();
+}
+
+TEST(Launcher, ProcessThatCompletesTheLaunchGivesItsExitCode) {
+  LaunchRun run("processes:\n" + component("steady") +
+                component("job", "    completes_launch: true\n"
+                                 "    args: [--set, exit_after_s=1, --set, exit_code=0]\n"));
+  const auto status = run.process->wait_for(std::chrono::seconds(30));
+  ASSERT_TRUE(status.has_value()) << run.all();
+  EXPECT_TRUE(status->success()) << run.all();
+  EXPECT_TRUE(run.saw("'job' completed: exit code 0"));
+}
+
+TEST(Launcher, MissingProgramFailsAtStart) {
+  LaunchRun run("processes:\n  - name: ghost\n    command: no-such-program-xyz\n");
+  const auto status = run.process->wait_for(std::chrono::seconds(20));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_FALSE(status->success());
+  EXPECT_TRUE(run.saw("cannot start 'no-such-program-xyz'")) << run.all();
+}
