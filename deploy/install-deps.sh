@@ -11,7 +11,7 @@ PACKAGES=(
   # maths, vision, robotics
   libeigen3-dev libopencv-dev liborocos-kdl-dev
   # cameras: Aravis (its .pc needs libusb) and its tools
-  libaravis-dev libusb-1.0-0-dev aravis-tools-cli
+  libaravis-dev libusb-1.0-0-dev aravis-tools-cli aravis-tools
   # configuration, command line, logging, compression
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libzstd-dev liblz4-dev
   # tests and benchmarks
