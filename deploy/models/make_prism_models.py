@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""Writes the prismatic test models as Wavefront OBJ (metres):
+
+  deploy/models/ship_part.obj   the paper's ship part mock-up (see README.md here)
+  tests/scene/data/comb.obj     a strongly self-occluding comb (BSP vs back-face culling test)
+
+Each model is a 2-D profile extruded along an axis. The end caps are written as the convex
+rectangles the profile is made of (the loader merges coplanar neighbours into one face and
+inserts the T-junction vertices), the sides as one rectangle per profile edge. Faces run
+counter-clockwise seen from outside. Run from anywhere: python3 make_prism_models.py
+"""
+import os
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class Obj:
+    def __init__(self, name):
+        self.name, self.points, self.index, self.faces = name, [], {}, []
+
+    def vertex(self, p):
+        key = tuple(round(c, 9) for c in p)
+        if key not in self.index:
+            self.index[key] = len(self.points)
+            self.points.append(key)
+        return self.index[key]
+
+    def face(self, pts, outward, comment):
+        # Newell normal; flip the loop if it does not point outward.
+        n = [0.0, 0.0, 0.0]
+        for i, p in enumerate(pts):
+            q = pts[(i + 1) % len(pts)]
+            n[0] += (p[1] - q[1]) * (p[2] + q[2])
+            n[1] += (p[2] - q[2]) * (p[0] + q[0])
+            n[2] += (p[0] - q[0]) * (p[1] + q[1])
+        if sum(a * b for a, b in zip(n, outward)) < 0:
+            pts = list(reversed(pts))
+        self.faces.append(([self.vertex(p) for p in pts], comment))
+
+    def write(self, path, header):
+        with open(path, "w") as f:
+            f.write(header)
+            f.write(f"o {self.name}\n")
+            for p in self.points:
+                f.write("v %.6f %.6f %.6f\n" % p)
+            for loop, comment in self.faces:
+                f.write(f"# {comment}\n" if comment else "")
+                f.write("f " + " ".join(str(i + 1) for i in loop) + "\n")
+
+
+def prism(obj, profile, cap_rectangles, axis_range, embed, axis_dir, skip_edges=(), names=None):
+    """profile: CCW list of 2-D points (u, w); embed(s, u, w) -> 3-D point, s along the axis."""
+    s0, s1 = axis_range
+    for (ua, wa, ub, wb) in cap_rectangles:
+        rect = [(ua, wa), (ub, wa), (ub, wb), (ua, wb)]
+        obj.face([embed(s1, u, w) for u, w in rect], axis_dir, "end cap piece (+axis)")
+        obj.face([embed(s0, u, w) for u, w in rect], [-c for c in axis_dir], "end cap piece (-axis)")
+    count = len(profile)
+    for i in range(count):
+        if i in skip_edges:
+            continue
+        (ua, wa), (ub, wb) = profile[i], profile[(i + 1) % count]
+        du, dw = ub - ua, wb - wa
+        # outward normal of a CCW profile edge: the edge direction turned clockwise
+        mid = embed(0.5 * (s0 + s1), 0.5 * (ua + ub), 0.5 * (wa + wb))
+        out_pt = embed(0.5 * (s0 + s1), 0.5 * (ua + ub) + dw, 0.5 * (wa + wb) - du)
+        outward = [b - a for a, b in zip(mid, out_pt)]
+        quad = [embed(s0, ua, wa), embed(s1, ua, wa), embed(s1, ub, wb), embed(s0, ub, wb)]
+        obj.face(quad, outward, names[i] if names else "")
+
+
+def ship_part():
+    # Profile in (y, z), CCW seen from +x; extruded over x in [-0.12, 0.12].
+    P = [(-0.080, -0.010), (0.080, -0.010), (0.080, 0.050), (0.045, 0.050), (0.045, 0.044),
+         (0.074, 0.044), (0.074, 0.000), (-0.052, 0.000), (-0.052, 0.044), (-0.030, 0.044),
+         (-0.030, 0.050), (-0.080, 0.050), (-0.080, 0.044), (-0.058, 0.044), (-0.058, 0.000),
+         (-0.080, 0.000)]
+    names = ["plate underside (not modelled)", "plane y=+0.080: plate side + L web outer face",
+             "plane z=0.050: L flange top", "plane y=+0.045: L flange edge",
+             "plane z=0.044: L flange underside", "plane y=+0.074: L web inner face",
+             "plane z=0: plate top (middle)", "plane y=-0.052: T web, +y side",
+             "plane z=0.044: T flange underside (+y)", "plane y=-0.030: T flange inner edge",
+             "plane z=0.050: T flange top", "plane y=-0.080: T flange outer edge",
+             "plane z=0.044: T flange underside (-y)", "plane y=-0.058: T web, -y side",
+             "plane z=0: plate top (under the T flange)", "plane y=-0.080: plate side"]
+    caps = [(-0.080, -0.010, 0.080, 0.000),   # plate
+            (-0.058, 0.000, -0.052, 0.044),   # T web
+            (-0.080, 0.044, -0.030, 0.050),   # T flange
+            (0.074, 0.000, 0.080, 0.050),     # L web
+            (0.045, 0.044, 0.074, 0.050)]     # L flange
+    obj = Obj("ship_part")
+    prism(obj, P, caps, (-0.12, 0.12), lambda s, u, w: (s, u, w), [1, 0, 0], skip_edges=(0,), names=names)
+    header = ("# VIGOR-DDS ship part mock-up (paper §2.3.1): base plate with a T and an L stiffener.\n"
+              "# Metres, object frame at the centre of the plate's top face, z up. 12 distinct planes;\n"
+              "# the underside (z = -0.010) is not modelled. See README.md. Generated by make_prism_models.py.\n")
+    obj.write(os.path.join(HERE, "ship_part.obj"), header)
+
+
+def comb():
+    # Profile in (x, z) of a base with five tall thin teeth, extruded over y in [-0.03, 0.03].
+    teeth = [(-0.10 + 0.045 * i, -0.10 + 0.045 * i + 0.012) for i in range(5)]
+    base_top, height = 0.02, 0.10
+    P = [(-0.10, 0.0), (teeth[-1][1], 0.0)]
+    for a, b in reversed(teeth):
+        P += [(b, height), (a, height)]
+        if a > -0.10:
+            P += [(a, base_top)]
+            prev_b = [t[1] for t in teeth if t[1] < a][-1]
+            P += [(prev_b, base_top)]
+    # the walk above ends at the first tooth's top-left corner, which is (-0.10, height)
+    caps = [(-0.10, 0.0, teeth[-1][1], base_top)] + [(a, base_top, b, height) for a, b in teeth]
+    obj = Obj("comb")
+    # profile (x, z) CCW seen from -y (x right, z up when looking from -y towards +y)
+    prism(obj, P, caps, (-0.03, 0.03), lambda s, u, w: (u, s, w), [0, 1, 0])
+    header = ("# Strongly self-occluding test model: a comb of five 12 mm teeth, 100 mm tall, 33 mm apart,\n"
+              "# on a 20 mm base; closed solid, metres. Seen along x, the teeth hide each other's front-facing\n"
+              "# faces, which back-face culling alone cannot know. Generated by deploy/models/make_prism_models.py.\n")
+    obj.write(os.path.join(HERE, "..", "..", "tests", "scene", "data", "comb.obj"), header)
+
+
+if __name__ == "__main__":
+    ship_part()
+    comb()

@@ -1,0 +1,10 @@
+# Tests of vigor_scene: OBJ reader, BSP visibility against ray casting, scene renderer.
+foreach(name test_scene_model test_bsp_visibility test_scene_renderer)
+  vigor_add_gtest(${name} SOURCES ${name}.cpp DEPS vigor_scene LABELS unit)
+  target_compile_definitions(${name} PRIVATE VIGOR_SCENE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+
+if(VIGOR_BUILD_BENCHMARKS)
+  vigor_add_executable(bench_scene SOURCES bench_scene.cpp DEPS vigor_scene benchmark::benchmark)
+  target_compile_definitions(bench_scene PRIVATE VIGOR_SCENE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
