@@ -19,6 +19,9 @@ struct SampleMeta {
   int64_t source_timestamp_ns = 0;     // writer's clock when written
   int64_t reception_timestamp_ns = 0;  // our clock when received
   uint64_t writer_sequence = 0;        // RTPS sequence number
+  // Loaned (plain) samples only: false once the writer has reused the slot, i.e. what the
+  // handler read may be torn. Call it after reading and before trusting the result.
+  std::function<bool()> still_valid = [] { return true; };
 };
 
 // A typed DataReader; `handler` runs on a Fast DDS thread for every valid sample (take loop on
@@ -78,7 +81,9 @@ class Subscriber : private eprosima::fastdds::dds::DataReaderListener {
              ++i) {
           if (!infos[i].valid_data) continue;
           ++received_;
-          handler_(data[i], meta_of(infos[i]));
+          SampleMeta meta = meta_of(infos[i]);
+          meta.still_valid = [&, i] { return reader->is_sample_valid(&data[i], &infos[i]); };
+          handler_(data[i], meta);
           if (!reader->is_sample_valid(&data[i], &infos[i])) ++torn_;
         }
         reader->return_loan(data, infos);

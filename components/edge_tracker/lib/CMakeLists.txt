@@ -1,0 +1,18 @@
+# The tracking step as a plain library (no DDS): node sampling, 1-D edge search, motion fields,
+# robust normal equations, quality/LOST detection, initialisation, and the EdgeTracker loop.
+vigor_add_library(vigor_edge_tracking
+  SOURCES
+    src/node_sampler.cpp
+    src/image_sampling.cpp
+    src/edge_search.cpp
+    src/motion_field.cpp
+    src/robust_weights.cpp
+    src/pose_solver.cpp
+    src/polarity_memory.cpp
+    src/track_quality.cpp
+    src/initialiser.cpp
+    src/bsp_visibility.cpp
+    src/edge_tracker.cpp
+    src/tracker_parameters.cpp
+  PUBLIC_DEPS vigor_geometry vigor_scene vigor_parameters Eigen3::Eigen ${OpenCV_LIBS}
+  DEPS spdlog::spdlog)

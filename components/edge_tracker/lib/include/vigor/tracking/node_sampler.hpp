@@ -1,0 +1,38 @@
+#pragma once
+// Step (b) of the paper's Fig. 3: nodes at regular intervals in image coordinates along the visible
+// edges, each with its 3-D point, pixel and image normal (distortion included).
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include <vigor/geometry/camera_model.hpp>
+#include <vigor/tracking/model_segment.hpp>
+#include <vigor/tracking/tracking_node.hpp>
+
+namespace vigor::tracking {
+
+struct NodeSamplerConfig {
+  double spacing_px = 10.0;        // image distance between nodes along an edge
+  double border_margin_px = 14.0;  // nodes closer to the border are dropped (search must fit)
+  double min_segment_px = 4.0;     // projected pieces shorter than this get no node
+  double near_plane = 1e-3;        // metres: segments are clipped to camera z >= near_plane
+};
+
+class NodeSampler {
+ public:
+  explicit NodeSampler(NodeSamplerConfig config = {});
+
+  std::vector<TrackingNode> sample(const std::vector<ModelSegment>& segments,
+                                   const Eigen::Isometry3d& camera_from_object,
+                                   const geometry::CameraModel& camera) const;
+
+  const NodeSamplerConfig& config() const { return config_; }
+
+ private:
+  void sample_segment(const ModelSegment& segment, const Eigen::Isometry3d& camera_from_object,
+                      const geometry::CameraModel& camera, std::vector<TrackingNode>& out) const;
+
+  NodeSamplerConfig config_;
+};
+
+}  // namespace vigor::tracking

@@ -1,0 +1,15 @@
+#pragma once
+// Every tuning value of the tracker declared in one place (default, description, allowed range)
+// for the component's runtime::Parameters (STYLE.md §2): keys "<prefix>sampling.spacing_px" etc.
+
+#include <string>
+
+#include <vigor/runtime/parameters.hpp>
+#include <vigor/tracking/edge_tracker.hpp>
+
+namespace vigor::tracking {
+
+void declare_tracker_parameters(runtime::Parameters& parameters, EdgeTrackerConfig& config,
+                                const std::string& prefix = "tracker.");
+
+}  // namespace vigor::tracking

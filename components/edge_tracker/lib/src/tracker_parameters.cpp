@@ -1,0 +1,69 @@
+#include "vigor/tracking/tracker_parameters.hpp"
+
+namespace vigor::tracking {
+
+void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
+                                const std::string& prefix) {
+  const EdgeTrackerConfig d;  // the defaults live in the structs
+  auto key = [&prefix](const char* name) { return prefix + name; };
+
+  p.declare(key("sampling.spacing_px"), c.sampling.spacing_px, d.sampling.spacing_px,
+            "image distance between tracking nodes along an edge (px)", {1.0, 200.0});
+  p.declare(key("sampling.border_margin_px"), c.sampling.border_margin_px,
+            d.sampling.border_margin_px, "nodes nearer the border are dropped (px)", {0.0, 200.0});
+  p.declare(key("sampling.min_segment_px"), c.sampling.min_segment_px, d.sampling.min_segment_px,
+            "visible edge pieces shorter than this get no node (px)", {0.0, 1000.0});
+
+  p.declare(key("search.range_px"), c.search.range_px, d.search.range_px,
+            "1-D search range either side of a node along the normal (px)", {1.0, 100.0});
+  p.declare(key("search.gradient_threshold"), c.search.gradient_threshold,
+            d.search.gradient_threshold, "smoothed intensity derivative for an edge (grey/px)",
+            {0.0, 255.0});
+  p.declare(key("search.max_hypotheses"), c.search.max_hypotheses, d.search.max_hypotheses,
+            "edge hypotheses kept per node", {1.0, 10.0});
+  p.declare(key("search.smoothing_sigma_px"), c.search.smoothing_sigma_px,
+            d.search.smoothing_sigma_px, "derivative-of-Gaussian sigma along the normal (px)",
+            {0.3, 5.0});
+  p.declare(key("search.tangent_half_width"), c.search.tangent_half_width,
+            d.search.tangent_half_width, "profile averaged over +-this along the edge (px)",
+            {0.0, 5.0});
+
+  p.declare(key("solver.max_iterations"), c.solver.max_iterations, d.solver.max_iterations,
+            "Gauss-Newton iterations per pass", {1.0, 100.0});
+  p.declare(key("solver.min_sigma_px"), c.solver.min_sigma_px, d.solver.min_sigma_px,
+            "floor of the robust scale (1.4826 MAD) of the residuals (px)", {0.01, 10.0});
+  p.declare(key("solver.tukey_c"), c.solver.tukey_c, d.solver.tukey_c,
+            "Tukey constant in units of the robust scale", {1.0, 20.0});
+  p.declare(key("solver.estimate_intrinsics"), c.solver.estimate_intrinsics,
+            d.solver.estimate_intrinsics, "estimate fx, fy, cx, cy on line (paper §2.6)");
+  p.declare(key("solver.intrinsics_prior_px"), c.solver.intrinsics_prior_px,
+            d.solver.intrinsics_prior_px,
+            "prior std of each intrinsic around the calibration (px)", {0.01, 1000.0});
+
+  p.declare(key("quality.min_nodes"), c.quality.min_nodes, d.quality.min_nodes,
+            "fewer visible nodes: LOST", {7.0, 100000.0});
+  p.declare(key("quality.min_inliers"), c.quality.min_inliers, d.quality.min_inliers,
+            "fewer inliers: LOST", {7.0, 100000.0});
+  p.declare(key("quality.min_inlier_fraction"), c.quality.min_inlier_fraction,
+            d.quality.min_inlier_fraction, "smaller inlier fraction: LOST", {0.0, 1.0});
+  p.declare(key("quality.max_residual_px"), c.quality.max_residual_px, d.quality.max_residual_px,
+            "larger inlier RMS residual: LOST (px)", {0.01, 100.0});
+  p.declare(key("quality.max_translation_per_frame_m"), c.quality.max_translation_per_frame_m,
+            d.quality.max_translation_per_frame_m, "larger jump in one frame: LOST (m)",
+            {0.0001, 10.0});
+  p.declare(key("quality.max_rotation_per_frame_rad"), c.quality.max_rotation_per_frame_rad,
+            d.quality.max_rotation_per_frame_rad, "larger rotation in one frame: LOST (rad)",
+            {0.0001, 3.2});
+  p.declare(key("quality.max_projection_angle_deg"), c.quality.max_projection_angle_deg,
+            d.quality.max_projection_angle_deg,
+            "mean gradient/normal angle above this: LOST (deg)", {1.0, 90.0});
+
+  p.declare(key("passes_per_frame"), c.passes_per_frame, d.passes_per_frame,
+            "sample + search + solve passes per image", {1.0, 10.0});
+  p.declare(key("frames_to_confirm"), c.frames_to_confirm, d.frames_to_confirm,
+            "good frames before INITIALISING becomes TRACKING", {1.0, 1000.0});
+  p.declare(key("recover_from_last_good"), c.recover_from_last_good, d.recover_from_last_good,
+            "after LOST, restart from the last good pose on the next image");
+}
+
+}  // namespace vigor::tracking

@@ -1,0 +1,213 @@
+// edge_tracker: camera images in, TrackedPose (E = camera <- object) out, every frame
+// (paper §2.3). The tracking itself is vigor::tracking::EdgeTracker; this file wires it to topics.
+#include <spdlog/spdlog.h>
+
+#include <mutex>
+#include <opencv2/imgproc.hpp>
+
+#include "vigor/convert/convert.hpp"
+#include "vigor/runtime/component.hpp"
+#include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/subscriber.hpp"
+#include "vigor/runtime/time.hpp"
+#include "vigor/scene/model.hpp"
+#include "vigor/tracking/bsp_visibility.hpp"
+#include "vigor/tracking/edge_tracker.hpp"
+#include "vigor/tracking/tracker_parameters.hpp"
+
+namespace vigor::tracking {
+namespace {
+
+struct EdgeTrackerComponentConfig {
+  std::string model_file, camera_info_file, camera_id, image_source, pose_topic, command_topic;
+  std::vector<double> initial_pose;
+  EdgeTrackerConfig tracker;
+
+  void declare(runtime::Parameters& p) {
+    p.declare("model_file", model_file, "", "CAD model (Wavefront OBJ, metres)");
+    p.declare("camera_info_file", camera_info_file, "", "camera_info YAML of the camera");
+    p.declare("camera_id", camera_id, "eye", "Camera whose topics are read (camera/<id>/...)");
+    p.declare("image_source", image_source, "frame",
+              "frame: camera/<id>/frame (zero copy, same host); image: camera/<id>/image (compact)",
+              {"frame", "image"});
+    p.declare("pose_topic", pose_topic, "tracker/pose", "TrackedPose output");
+    p.declare("command_topic", command_topic, "operator/command",
+              "OperatorCommand input (SET_POSE re-initialises the tracker)");
+    p.declare("initial_pose", initial_pose, {},
+              "Start pose tx ty tz rx ry rz (camera <- object, m, rotation vector); empty: wait "
+              "for SET_POSE");
+    declare_tracker_parameters(p, tracker);
+  }
+};
+
+msg::TrackingStatus to_msg(TrackStatus s) {
+  switch (s) {
+    case TrackStatus::kTracking: return msg::TRACKING_OK;
+    case TrackStatus::kLost: return msg::TRACKING_LOST;
+    case TrackStatus::kInitialising: return msg::TRACKING_INITIALISING;
+  }
+  return msg::TRACKING_LOST;
+}
+
+Eigen::Isometry3d pose_from_six(const std::vector<double>& v) {
+  return geometry::from_translation_rotvec({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
+}
+
+class EdgeTrackerComponent {
+ public:
+  EdgeTrackerComponent(runtime::Context& ctx, const EdgeTrackerComponentConfig& config)
+      : ctx_(ctx),
+        config_(config),
+        tracker_(std::make_shared<BspVisibility>(load_model(config)),
+                 geometry::CameraModel(load_intrinsics(config)), config.tracker),
+        pose_pub_(ctx.participant(), config.pose_topic, runtime::QosKind::kState) {
+    if (!config.initial_pose.empty()) {
+      if (config.initial_pose.size() != 6) {
+        throw runtime::ConfigError("initial_pose: expected 6 numbers or none");
+      }
+      tracker_.initialise(pose_from_six(config.initial_pose));
+      spdlog::info("initialised from the configured pose");
+    } else {
+      ctx.health().set(msg::HEALTH_WARNING, "waiting for an initial pose (SET_POSE)");
+    }
+    const std::string base = "camera/" + config.camera_id + "/";
+    if (config.image_source == "frame") {
+      frame_sub_ = std::make_unique<runtime::Subscriber<msg::ImageFrame>>(
+          ctx.participant(), base + "frame", runtime::QosKind::kImageFrame,
+          [this](const msg::ImageFrame& m, const runtime::SampleMeta& meta) {
+            on_image(m.stamp_ns(), m.seq(), [&] { return convert::view_of(m); }, meta);
+          });
+    } else {
+      image_sub_ = std::make_unique<runtime::Subscriber<msg::Image>>(
+          ctx.participant(), base + "image", runtime::QosKind::kImage,
+          [this](const msg::Image& m, const runtime::SampleMeta& meta) {
+            on_image(m.header().stamp_ns(), m.header().seq(), [&] { return convert::view_of(m); },
+                     meta);
+          });
+    }
+    command_sub_ = std::make_unique<runtime::Subscriber<msg::OperatorCommand>>(
+        ctx.participant(), config.command_topic, runtime::QosKind::kEvent,
+        [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); });
+  }
+
+ private:
+  static scene::Model load_model(const EdgeTrackerComponentConfig& c) {
+    if (c.model_file.empty()) throw runtime::ConfigError("model_file: required");
+    return scene::load_obj(c.model_file);  // errors name the file and line
+  }
+  static geometry::CameraIntrinsics load_intrinsics(const EdgeTrackerComponentConfig& c) {
+    if (c.camera_info_file.empty()) throw runtime::ConfigError("camera_info_file: required");
+    return geometry::load_camera_info_yaml(c.camera_info_file);
+  }
+
+  void on_command(const msg::OperatorCommand& m) {
+    const std::string target = m.target().to_string();
+    if (!target.empty() && target != ctx_.name()) return;
+    if (m.action() != msg::OP_SET_POSE) return;
+    std::vector<double> v(m.values().begin(), m.values().end());
+    bool finite = v.size() == 6;
+    for (double x : v) finite = finite && std::isfinite(x);
+    if (!finite) {
+      spdlog::warn("SET_POSE refused: expected 6 finite numbers");
+      return;
+    }
+    std::lock_guard lock(mutex_);
+    tracker_.initialise(pose_from_six(v));
+    spdlog::info("re-initialised by SET_POSE from {}", m.issuer().to_string());
+  }
+
+  template <class ViewFn>
+  void on_image(int64_t stamp_ns, uint64_t seq, ViewFn view, const runtime::SampleMeta& meta) {
+    std::lock_guard lock(mutex_);
+    msg::TrackedPose out;
+    out.header().stamp_ns(stamp_ns);
+    out.header().frame_id("camera");
+    out.header().seq(++pose_seq_);
+    out.child_frame_id("object");
+    out.image_seq(seq);
+    if (!tracker_.initialised()) {
+      out.status(msg::TRACKING_INITIALISING);
+      out.reason("no initial pose");
+      convert::set_pose(out, Eigen::Isometry3d::Identity());
+      pose_pub_.publish(out);
+      return;
+    }
+    TrackResult r;
+    const int64_t t0 = runtime::monotonic_ns();
+    try {
+      cv::Mat image = view();
+      if (image.type() == CV_8UC3) {
+        cv::cvtColor(image, gray_, cv::COLOR_RGB2GRAY);
+        image = gray_;
+      } else if (image.type() == CV_16UC1) {
+        image.convertTo(gray_, CV_8U, 1.0 / 256);
+        image = gray_;
+      }
+      r = tracker_.track(image);
+    } catch (const std::invalid_argument& e) {
+      r.status = TrackStatus::kLost;
+      r.reason = std::string("bad image: ") + e.what();
+      r.camera_from_object = tracker_.pose();
+    }
+    if (!meta.still_valid()) {
+      // The camera reused the frame's slot while we read it: the result may be from a torn image.
+      r.status = TrackStatus::kLost;
+      r.reason = "frame overwritten while tracking (tracker too slow for the camera)";
+      tracker_.reinitialise_from_last_good();
+    }
+    if (!geometry::is_finite(r.camera_from_object)) {
+      r.status = TrackStatus::kLost;
+      r.reason = "non-finite pose";
+      r.camera_from_object = Eigen::Isometry3d::Identity();
+    }
+    const double ms = (runtime::monotonic_ns() - t0) * 1e-6;
+    convert::set_pose(out, r.camera_from_object);
+    for (int i = 0; i < 36; ++i) out.covariance()[i] = r.covariance(i / 6, i % 6);
+    out.nodes_sampled(r.nodes_sampled);
+    out.nodes_matched(r.nodes_matched);
+    out.residual_px(r.residual_px);
+    out.quality(r.quality);
+    out.status(to_msg(r.status));
+    out.reason(r.reason.substr(0, 127));
+    pose_pub_.publish(out);
+
+    auto& h = ctx_.health();
+    h.set_stat("tracking", r.status == TrackStatus::kTracking ? 1 : 0);
+    h.set_stat("nodes", r.nodes_sampled);
+    h.set_stat("matched", r.nodes_matched);
+    h.set_stat("residual_px", r.residual_px);
+    h.set_stat("ms_per_frame", ms);
+    if (r.status == TrackStatus::kLost) {
+      if (last_status_ != TrackStatus::kLost) spdlog::warn("LOST: {}", r.reason);
+      h.set(msg::HEALTH_WARNING, "lost: " + r.reason);
+    } else {
+      if (last_status_ == TrackStatus::kLost && r.status == TrackStatus::kTracking) {
+        spdlog::info("tracking again");
+      }
+      h.set(msg::HEALTH_OK, to_string(r.status));
+    }
+    last_status_ = r.status;
+  }
+
+  runtime::Context& ctx_;
+  const EdgeTrackerComponentConfig& config_;
+  std::mutex mutex_;
+  EdgeTracker tracker_;
+  cv::Mat gray_;
+  uint64_t pose_seq_ = 0;
+  TrackStatus last_status_ = TrackStatus::kInitialising;
+  runtime::Publisher<msg::TrackedPose> pose_pub_;
+  std::unique_ptr<runtime::Subscriber<msg::ImageFrame>> frame_sub_;
+  std::unique_ptr<runtime::Subscriber<msg::Image>> image_sub_;
+  std::unique_ptr<runtime::Subscriber<msg::OperatorCommand>> command_sub_;
+};
+
+}  // namespace
+}  // namespace vigor::tracking
+
+int main(int argc, char** argv) {
+  return vigor::runtime::component_main<vigor::tracking::EdgeTrackerComponent,
+                                        vigor::tracking::EdgeTrackerComponentConfig>(
+      argc, argv, "edge_tracker",
+      "Model-based edge tracker (paper §2.3): camera images in, TrackedPose out, every frame.");
+}

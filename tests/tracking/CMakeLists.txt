@@ -1,0 +1,23 @@
+vigor_add_gtest(vigor_test_tracking
+  SOURCES
+    synthetic_images.cpp
+    test_edge_search.cpp
+    test_motion_field.cpp
+    test_node_sampler.cpp
+    test_robust_weights.cpp
+    test_pose_solver.cpp
+    test_initialiser.cpp
+    test_edge_tracker.cpp
+    test_tracker_parameters.cpp
+  DEPS vigor_edge_tracking vigor_geometry ${OpenCV_LIBS}
+  LABELS unit)
+
+# Whole tracking step on images from the scene renderer (the simulated cell's mock-up).
+vigor_add_gtest(vigor_test_tracking_scene
+  SOURCES test_tracking_scene.cpp
+  DEPS vigor_edge_tracking vigor_scene vigor_geometry ${OpenCV_LIBS}
+  LABELS unit)
+
+if(VIGOR_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,123 @@
+// One whole tracking step on a 640x480 render of the mock-up (~570 nodes), and its pieces:
+// BSP visibility alone, node sampling, the 1-D searches, the robust solve.
+#include <benchmark/benchmark.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+
+#include <vigor/scene/renderer.hpp>
+#include <vigor/tracking/bsp_visibility.hpp>
+#include <vigor/tracking/edge_tracker.hpp>
+
+namespace {
+
+using namespace vigor;
+
+Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Isometry3d object_from_camera = Eigen::Isometry3d::Identity();
+  object_from_camera.linear() << x, y, z;
+  object_from_camera.translation() = eye;
+  return object_from_camera.inverse();
+}
+
+struct Fixture {
+  Fixture()
+      : model(scene::load_obj(std::string(std::getenv("VIGOR_SOURCE_DIR")
+                                              ? std::getenv("VIGOR_SOURCE_DIR")
+                                              : "/work/main") +
+                              "/deploy/models/ship_part.obj")),
+        camera(geometry::CameraIntrinsics{}),
+        truth(look_at({0.17, -0.24, 0.27}, {0.0, 0.0, 0.01})),
+        visibility(std::make_shared<tracking::BspVisibility>(model)) {
+    scene::SceneRenderer renderer(model, camera, {});
+    image = renderer.render(truth).image;
+  }
+  scene::Model model;
+  geometry::CameraModel camera;
+  Eigen::Isometry3d truth;
+  std::shared_ptr<tracking::BspVisibility> visibility;
+  cv::Mat image;
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void BM_TrackStep(benchmark::State& state) {
+  spdlog::set_level(spdlog::level::warn);
+  Fixture& f = fixture();
+  tracking::EdgeTracker tracker(f.visibility, f.camera);
+  tracker.initialise(f.truth);
+  tracking::TrackResult r;
+  for (auto _ : state) {
+    r = tracker.track(f.image);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["nodes"] = r.nodes_sampled;
+  state.counters["matched"] = r.nodes_matched;
+  state.counters["iterations"] = r.iterations;
+}
+BENCHMARK(BM_TrackStep)->Unit(benchmark::kMillisecond);
+
+void BM_BspVisibility(benchmark::State& state) {
+  Fixture& f = fixture();
+  size_t segments = 0;
+  for (auto _ : state) {
+    const auto s = f.visibility->visible_segments(f.truth, f.camera);
+    segments = s.size();
+    benchmark::DoNotOptimize(s.data());
+  }
+  state.counters["segments"] = static_cast<double>(segments);
+}
+BENCHMARK(BM_BspVisibility)->Unit(benchmark::kMicrosecond);
+
+void BM_NodeSampling(benchmark::State& state) {
+  Fixture& f = fixture();
+  const auto segments = f.visibility->visible_segments(f.truth, f.camera);
+  const tracking::NodeSampler sampler;
+  size_t nodes = 0;
+  for (auto _ : state) {
+    const auto n = sampler.sample(segments, f.truth, f.camera);
+    nodes = n.size();
+    benchmark::DoNotOptimize(n.data());
+  }
+  state.counters["nodes"] = static_cast<double>(nodes);
+}
+BENCHMARK(BM_NodeSampling)->Unit(benchmark::kMicrosecond);
+
+void BM_EdgeSearches(benchmark::State& state) {
+  Fixture& f = fixture();
+  const auto nodes = tracking::NodeSampler().sample(
+      f.visibility->visible_segments(f.truth, f.camera), f.truth, f.camera);
+  const tracking::EdgeSearch search;
+  for (auto _ : state) {
+    for (const auto& node : nodes) {
+      benchmark::DoNotOptimize(search.search(f.image, node.pixel, node.normal));
+    }
+  }
+  state.counters["nodes"] = static_cast<double>(nodes.size());
+}
+BENCHMARK(BM_EdgeSearches)->Unit(benchmark::kMicrosecond);
+
+void BM_RobustSolve(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::vector<tracking::Measurement> measurements;
+  const tracking::EdgeSearch search;
+  for (const auto& node : tracking::NodeSampler().sample(
+           f.visibility->visible_segments(f.truth, f.camera), f.truth, f.camera)) {
+    measurements.push_back({node, search.search(f.image, node.pixel, node.normal)});
+  }
+  const tracking::PoseSolver solver;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver.solve(measurements, f.truth, f.camera));
+  }
+}
+BENCHMARK(BM_RobustSolve)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
