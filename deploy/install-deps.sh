@@ -13,7 +13,7 @@ PACKAGES=(
   # cameras: Aravis (its .pc needs libusb) and its tools
   libaravis-dev libusb-1.0-0-dev aravis-tools-cli aravis-tools
   # configuration, command line, logging, compression
-  libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libzstd-dev liblz4-dev
+  libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libzstd-dev liblz4-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # two-host tests (network namespaces, link cuts, loss) and the MCAP cross-check (node, npm)

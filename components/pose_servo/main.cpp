@@ -72,6 +72,7 @@ class PoseServo {
                      [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) {
                        on_command(m);
                      }) {
+    ctx.health().set_stat("has_target", 0);
     load_target();
     ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.idle_rate_hz)),
               [this] { on_idle_tick(); });
@@ -104,6 +105,7 @@ class PoseServo {
     }
     std::lock_guard lock(mutex_);
     target_ = saved->camera_from_object;
+    ctx_.health().set_stat("has_target", 1);
     spdlog::info("target loaded from {}", config_.target_file);
     ctx_.health().set(msg::HEALTH_OK, "target loaded");
   }
@@ -174,6 +176,8 @@ class PoseServo {
       return;
     }
     target_ = t.camera_from_object;
+    ctx_.health().set_stat("has_target", 1);
+    ctx_.health().beat();
     spdlog::info("target taught and saved to {}", config_.target_file);
     ctx_.health().set(msg::HEALTH_OK, "target taught");
   }

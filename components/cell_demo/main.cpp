@@ -1,0 +1,214 @@
+// eye_in_hand_demo: the paper's eye-in-hand experiment (§2.5.2) as an operator would run it on a
+// live cell: teach the target by showing, move the robot away, arm, let the servo bring it home,
+// then query the robot's position and report the error. Exit 0 on convergence within tolerance.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "vigor/geometry/se3.hpp"
+#include "vigor/kinematics/rx90.hpp"
+#include "vigor/runtime/logging.hpp"
+#include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/stop_signal.hpp"
+#include "vigor/runtime/subscriber.hpp"
+#include "vigor/runtime/time.hpp"
+
+using namespace vigor;
+using kinematics::JointVector;
+using runtime::QosKind;
+
+namespace {
+
+class Cell {
+ public:
+  explicit Cell(runtime::Participant& p)
+      : commands_(p, "operator/command", QosKind::kEvent),
+        joints_(p, "robot/joint_state", QosKind::kState,
+                [this](const msg::JointState& m, const runtime::SampleMeta&) {
+                  if (m.position().size() < 6) return;
+                  std::lock_guard lock(mutex_);
+                  for (int i = 0; i < 6; ++i) q_(i) = m.position()[i];
+                  have_q_ = true;
+                }),
+        status_(p, "robot/status", QosKind::kLatched,
+                [this](const msg::RobotStatus& m, const runtime::SampleMeta&) {
+                  std::lock_guard lock(mutex_);
+                  status_msg_ = m;
+                }),
+        health_(p, "health", QosKind::kLatched,
+                [this](const msg::Health& m, const runtime::SampleMeta&) {
+                  std::lock_guard lock(mutex_);
+                  for (const auto& kv : m.stats()) {
+                    stats_[m.name().to_string() + "." + kv.key().to_string()] = kv.value();
+                  }
+                  messages_[m.name().to_string()] = m.message().to_string();
+                }) {}
+
+  void send(msg::OperatorAction action, const std::string& target,
+            const std::vector<double>& values = {}) {
+    msg::OperatorCommand c;
+    c.header().stamp_ns(runtime::now_ns());
+    c.header().seq(++seq_);
+    c.target(target);
+    c.action(action);
+    c.values(values);
+    c.issuer("eye_in_hand_demo");
+    commands_.publish(c);
+  }
+  std::optional<JointVector> joints() {
+    std::lock_guard lock(mutex_);
+    if (!have_q_) return std::nullopt;
+    return q_;
+  }
+  std::optional<msg::RobotMode> mode() {
+    std::lock_guard lock(mutex_);
+    if (!status_msg_) return std::nullopt;
+    return status_msg_->mode();
+  }
+  std::string stop_reason() {
+    std::lock_guard lock(mutex_);
+    return status_msg_ ? status_msg_->stop_reason().to_string() : "";
+  }
+  double stat(const std::string& key, double fallback = -1) {
+    std::lock_guard lock(mutex_);
+    auto it = stats_.find(key);
+    return it == stats_.end() ? fallback : it->second;
+  }
+  int command_readers() const { return commands_.matched(); }
+
+ private:
+  std::mutex mutex_;
+  JointVector q_ = JointVector::Zero();
+  bool have_q_ = false;
+  std::optional<msg::RobotStatus> status_msg_;
+  std::map<std::string, double> stats_;
+  std::map<std::string, std::string> messages_;
+  uint64_t seq_ = 0;
+  runtime::Publisher<msg::OperatorCommand> commands_;
+  runtime::Subscriber<msg::JointState> joints_;
+  runtime::Subscriber<msg::RobotStatus> status_;
+  runtime::Subscriber<msg::Health> health_;
+};
+
+// Waits until `done` holds; false on timeout or stop request.
+bool wait_until(const std::string& what, double timeout_s, const std::function<bool()>& done) {
+  spdlog::info("waiting: {}", what);
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::duration<double>(timeout_s));
+  while (std::chrono::steady_clock::now() < until) {
+    if (done()) return true;
+    if (runtime::StopSignal::wait_for(std::chrono::milliseconds(20))) return false;
+  }
+  spdlog::error("timeout after {} s: {}", timeout_s, what);
+  return false;
+}
+
+struct PoseDifference {
+  double translation_mm, rotation_deg;
+};
+PoseDifference difference(const kinematics::ArmModel& arm, const JointVector& a,
+                          const JointVector& b) {
+  const Eigen::Isometry3d d = arm.base_from_flange(a).inverse() * arm.base_from_flange(b);
+  return {d.translation().norm() * 1e3, geometry::so3_log(d.linear()).norm() * 180.0 / M_PI};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  runtime::StopSignal::install();
+  CLI::App app{"The eye-in-hand experiment on a running cell: teach, move away, arm, servo home, "
+               "report the final error of the robot's position. Exit 0 on convergence.",
+               "eye_in_hand_demo"};
+  std::vector<double> offset_deg = {4, 3, -4, 5, 6, 8};
+  double timeout_s = 90, tolerance_mm = 0.5, tolerance_deg = 0.1, min_offset_mm = 50,
+         min_offset_deg = 10;
+  int domain = -1;
+  std::string log_level = "info", name;
+  app.add_option("--offset-deg", offset_deg, "Joint offsets of the start from the target, deg")
+      ->expected(6)->capture_default_str();
+  app.add_option("--timeout", timeout_s, "Seconds allowed for the servo to converge")->capture_default_str();
+  app.add_option("--tolerance-mm", tolerance_mm, "Final flange position error allowed")->capture_default_str();
+  app.add_option("--tolerance-deg", tolerance_deg, "Final flange rotation error allowed")->capture_default_str();
+  app.add_option("--min-offset-mm", min_offset_mm, "The start must be at least this far")->capture_default_str();
+  app.add_option("--min-offset-deg", min_offset_deg, "... and turned at least this much")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id");
+  app.add_option("--log-level", log_level, "Log level")->capture_default_str();
+  app.add_option("--name", name, "Instance name (ignored; for vigor launch)");
+  CLI11_PARSE(app, argc, argv);
+  runtime::setup_logging("demo", log_level);
+
+  try {
+    runtime::Participant participant(
+        runtime::ParticipantOptions{"eye_in_hand_demo", domain, "", "vigor_participant"});
+    Cell cell(participant);
+    const auto arm = kinematics::rx90_model();
+
+    if (!wait_until("robot connected and disarmed", 30, [&] {
+          return cell.mode() == msg::ROBOT_DISARMED && cell.joints() && cell.command_readers() >= 3;
+        }))
+      return 1;
+    if (!wait_until("edge_tracker TRACKING", 30, [&] { return cell.stat("edge_tracker.tracking") == 1; }))
+      return 1;
+    const JointVector q_target = *cell.joints();
+
+    spdlog::info("step 1: teach by showing at the current pose");
+    cell.send(msg::OP_TEACH, "pose_servo");
+    if (!wait_until("pose_servo has the target", 10, [&] { return cell.stat("pose_servo.has_target") == 1; }))
+      return 1;
+
+    JointVector q_start = q_target;
+    for (int i = 0; i < 6; ++i) q_start(i) += offset_deg[i] * M_PI / 180.0;
+    const auto away = difference(arm, q_target, q_start);
+    spdlog::info("step 2: move to the start, {:.1f} mm and {:.1f} deg from the target",
+                 away.translation_mm, away.rotation_deg);
+    if (away.translation_mm < min_offset_mm || away.rotation_deg < min_offset_deg) {
+      spdlog::error("the start is too close to the target (need {} mm and {} deg)", min_offset_mm,
+                    min_offset_deg);
+      return 2;
+    }
+    cell.send(msg::OP_MOVE_TO, "robot_gateway",
+              std::vector<double>(q_start.data(), q_start.data() + 6));
+    if (!wait_until("move-to started", 5, [&] { return cell.mode() == msg::ROBOT_MOVING; })) return 1;
+    if (!wait_until("move-to finished", 60, [&] { return cell.mode() == msg::ROBOT_DISARMED; })) return 1;
+    if (!wait_until("edge_tracker TRACKING at the start", 10,
+                    [&] { return cell.stat("edge_tracker.tracking") == 1; }))
+      return 1;
+
+    spdlog::info("step 3: arm and servo home");
+    const auto t0 = std::chrono::steady_clock::now();
+    cell.send(msg::OP_ARM, "robot_gateway");
+    if (!wait_until("armed", 5, [&] { return cell.mode() == msg::ROBOT_ARMED; })) return 1;
+    int converged_reads = 0;
+    const bool converged = wait_until("pose_servo converged", timeout_s, [&] {
+      if (cell.mode() == msg::ROBOT_FAULT) {
+        spdlog::error("the robot stopped: {}", cell.stop_reason());
+        return false;
+      }
+      converged_reads = cell.stat("pose_servo.converged") == 1 ? converged_reads + 1 : 0;
+      return converged_reads >= 25;  // 0.5 s of consecutive converged reports
+    });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cell.send(msg::OP_DISARM, "robot_gateway");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const auto final_error = difference(arm, q_target, *cell.joints());
+    std::cout << "{\"experiment\":\"eye_in_hand_demo\",\"converged\":" << (converged ? "true" : "false")
+              << ",\"seconds\":" << seconds << ",\"start_offset_mm\":" << away.translation_mm
+              << ",\"start_offset_deg\":" << away.rotation_deg
+              << ",\"final_error_mm\":" << final_error.translation_mm
+              << ",\"final_error_deg\":" << final_error.rotation_deg << "}" << std::endl;
+    const bool ok = converged && final_error.translation_mm <= tolerance_mm &&
+                    final_error.rotation_deg <= tolerance_deg;
+    spdlog::info("{}: final error {:.3f} mm, {:.4f} deg after {:.1f} s (tolerance {} mm, {} deg)",
+                 ok ? "CONVERGED" : "FAILED", final_error.translation_mm, final_error.rotation_deg,
+                 seconds, tolerance_mm, tolerance_deg);
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,126 @@
+#include "vigor/gateway/controller_client.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "vigor/link/connection.hpp"
+
+namespace vigor::gateway {
+
+using std::chrono::milliseconds;
+using Steady = std::chrono::steady_clock;
+
+namespace {
+milliseconds to_ms(double v) { return milliseconds(static_cast<int64_t>(v)); }
+}  // namespace
+
+ControllerClient::ControllerClient(GatewayCore& core, const GatewayParameters& params)
+    : core_(core), params_(params) {}
+
+ControllerClient::~ControllerClient() { stop(); }
+
+void ControllerClient::start() {
+  if (thread_.joinable()) return;
+  stop_ = false;
+  thread_ = std::thread([this] { run(); });
+}
+
+void ControllerClient::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void ControllerClient::set_cycle_observer(CycleObserver observer) {
+  std::lock_guard lock(mutex_);
+  observer_ = std::move(observer);
+}
+
+void ControllerClient::request_turntable(double angle) {
+  std::lock_guard lock(mutex_);
+  turntable_ = angle;
+}
+
+bool ControllerClient::sleep_unless_stopped(Nanoseconds d) {
+  const auto until = Steady::now() + d;
+  while (!stop_ && Steady::now() < until) std::this_thread::sleep_for(milliseconds(5));
+  return !stop_;
+}
+
+void ControllerClient::run() {
+  milliseconds backoff = to_ms(params_.backoff_initial_ms);
+  const std::string where = params_.controller_host + ":" + std::to_string(params_.controller_port);
+  while (!stop_) {
+    link::Connection connection;
+    try {
+      connection = link::Connection(
+          link::connect_tcp(params_.controller_host, static_cast<uint16_t>(params_.controller_port),
+                            to_ms(params_.connect_timeout_ms)),
+          where);
+    } catch (const std::exception& e) {
+      spdlog::warn("robot_gateway: {} (retrying in {} ms)", e.what(), backoff.count());
+      if (!sleep_unless_stopped(backoff)) break;
+      backoff = std::min(backoff * 2, to_ms(params_.backoff_max_ms));
+      continue;
+    }
+    backoff = to_ms(params_.backoff_initial_ms);
+    ++connections_;
+    session(connection);
+  }
+}
+
+void ControllerClient::session(link::Connection& connection) {
+  link::Hello hello;
+  hello.role = link::Role::kGateway;
+  hello.name = "robot_gateway";
+  connection.send(hello);
+  bool announced = false;
+  auto last_state = Steady::now();
+  const auto timeout = to_ms(params_.state_timeout_ms);
+  while (!stop_ && connection.open()) {
+    const auto messages = connection.receive(milliseconds(2));
+    std::optional<link::Message> newest;
+    for (const auto& m : messages) {
+      if (const auto* h = std::get_if<link::Hello>(&m.payload)) {
+        spdlog::info("robot_gateway: controller '{}' (cycle {} ns, watchdog {} cycles)", h->name,
+                     h->cycle_period_ns, h->watchdog_cycles);
+        core_.on_connected(h->cycle_period_ns);
+        announced = true;
+      } else if (std::holds_alternative<link::State>(m.payload)) {
+        newest = m;
+      }
+    }
+    if (newest) {
+      if (!announced) {  // a controller that skipped its Hello: assume its cycle from States
+        core_.on_connected(0);
+        announced = true;
+      }
+      last_state = Steady::now();
+      const link::Command command =
+          core_.on_state(newest->sequence, std::get<link::State>(newest->payload));
+      connection.send(command);
+      ++answered_;
+      std::optional<double> turntable;
+      CycleObserver observer;
+      {
+        std::lock_guard lock(mutex_);
+        turntable.swap(turntable_);
+        observer = observer_;
+      }
+      if (turntable) connection.send(link::TurntableRequest{*turntable});
+      if (observer) observer(core_.joint_state(), core_.status());
+    }
+    if (connection.open() && Steady::now() - last_state > timeout) {
+      connection.close("no State for " + std::to_string(timeout.count()) + " ms");
+    }
+  }
+  const std::string why = connection.open() ? "gateway shutting down" : connection.error();
+  if (announced) {
+    core_.on_disconnected(why);
+  } else {
+    spdlog::warn("robot_gateway: connection to {} closed before the controller spoke: {}",
+                 connection.peer(), why);
+  }
+}
+
+}  // namespace vigor::gateway

@@ -1,0 +1,226 @@
+// robot_gateway: the control PC's end of the robot. VelocityScrew and OperatorCommand in,
+// JointState and RobotStatus out; the controller link (TCP) to the VME side. Every decision is
+// GatewayCore's (lib/); this file only wires it to topics.
+#include <spdlog/spdlog.h>
+
+#include "vigor/gateway/controller_client.hpp"
+#include "vigor/gateway/gateway_core.hpp"
+#include "vigor/runtime/component.hpp"
+#include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/subscriber.hpp"
+#include "vigor/runtime/time.hpp"
+
+namespace vigor::gateway {
+namespace {
+
+struct GatewayConfig {
+  GatewayParameters core;
+  std::string screw_topic, command_topic, joint_state_topic, status_topic;
+  double status_rate_hz = 0;
+
+  void declare(runtime::Parameters& p) {
+    core.declare(p);
+    p.declare("topics.screw", screw_topic, "robot/cmd_screw", "VelocityScrew input");
+    p.declare("topics.command", command_topic, "operator/command", "OperatorCommand input");
+    p.declare("topics.joint_state", joint_state_topic, "robot/joint_state",
+              "JointState output (every controller cycle)");
+    p.declare("topics.status", status_topic, "robot/status", "RobotStatus output");
+    p.declare("status_rate_hz", status_rate_hz, 20.0,
+              "RobotStatus rate (also published at once on every change of mode)", {1.0, 1000.0});
+  }
+};
+
+msg::RobotMode to_msg(Mode m) {
+  switch (m) {
+    case Mode::kDisconnected:
+      return msg::ROBOT_DISCONNECTED;
+    case Mode::kDisarmed:
+      return msg::ROBOT_DISARMED;
+    case Mode::kArmed:
+      return msg::ROBOT_ARMED;
+    case Mode::kStopping:
+      return msg::ROBOT_STOPPING;
+    case Mode::kJogging:
+      return msg::ROBOT_JOGGING;
+    case Mode::kMoving:
+      return msg::ROBOT_MOVING;
+    case Mode::kFault:
+      return msg::ROBOT_FAULT;
+  }
+  return msg::ROBOT_FAULT;
+}
+
+class RobotGateway {
+ public:
+  RobotGateway(runtime::Context& ctx, const GatewayConfig& config)
+      : ctx_(ctx),
+        config_(config),
+        core_(config.core, clock_),
+        client_(core_, config.core),
+        joint_pub_(ctx.participant(), config.joint_state_topic, runtime::QosKind::kState),
+        status_pub_(ctx.participant(), config.status_topic, runtime::QosKind::kLatched),
+        screw_sub_(
+            ctx.participant(), config.screw_topic, runtime::QosKind::kCommand,
+            [this](const msg::VelocityScrew& m, const runtime::SampleMeta&) { on_screw(m); },
+            std::chrono::milliseconds(static_cast<int>(config.core.deadline_ms))),
+        command_sub_(
+            ctx.participant(), config.command_topic, runtime::QosKind::kEvent,
+            [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); }) {
+    client_.set_cycle_observer(
+        [this](const GatewayJointState& j, const GatewayStatus& s) { on_cycle(j, s); });
+    client_.start();
+    ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.status_rate_hz)),
+              [this] { publish_status(core_.status()); });
+  }
+  ~RobotGateway() { client_.stop(); }
+
+ private:
+  void on_screw(const msg::VelocityScrew& m) {
+    ScrewInput in;
+    in.frame_id = m.header().frame_id().to_string();
+    // No validation here on purpose: refusing NaN and out-of-range screws is the core's job,
+    // with its own counting and latching.
+    in.twist << m.linear()[0], m.linear()[1], m.linear()[2], m.angular()[0], m.angular()[1],
+        m.angular()[2];
+    const Outcome o = core_.submit_screw(in);
+    if (o.kind == Outcome::kRefused) ctx_.health().set(msg::HEALTH_WARNING, o.reason);
+  }
+
+  void on_command(const msg::OperatorCommand& m) {
+    const std::string target = m.target().to_string();
+    if (!target.empty() && target != ctx_.name()) return;
+    const auto& v = m.values();
+    auto joints = [&]() -> std::optional<JointVector> {
+      if (v.size() != 6) return std::nullopt;
+      JointVector q;
+      for (int i = 0; i < 6; ++i) q(i) = v[i];
+      return q;
+    };
+    Outcome o;
+    switch (m.action()) {
+      case msg::OP_ARM:
+        o = core_.arm();
+        break;
+      case msg::OP_DISARM:
+        o = core_.disarm();
+        break;
+      case msg::OP_STOP:
+        o = core_.stop(m.text().to_string());
+        break;
+      case msg::OP_CLEAR:
+        o = core_.clear();
+        break;
+      case msg::OP_JOG_JOINT:
+        o = joints() ? core_.jog_joints(*joints())
+                     : Outcome{Outcome::kRefused, "JOG_JOINT needs 6 values"};
+        break;
+      case msg::OP_JOG_CARTESIAN:
+        o = joints() ? core_.jog_cartesian(*joints())
+                     : Outcome{Outcome::kRefused, "JOG_CARTESIAN needs 6 values"};
+        break;
+      case msg::OP_MOVE_TO:
+        o = joints() ? core_.move_to(*joints())
+                     : Outcome{Outcome::kRefused, "MOVE_TO needs 6 values"};
+        break;
+      case msg::OP_STEP_TURNTABLE:
+        if (v.size() == 1 && std::isfinite(v[0])) {
+          client_.request_turntable(v[0]);
+        } else {
+          o = Outcome{Outcome::kRefused, "STEP_TURNTABLE needs 1 finite value"};
+        }
+        break;
+      default:
+        return;  // for other components
+    }
+    const bool jog = m.action() == msg::OP_JOG_JOINT || m.action() == msg::OP_JOG_CARTESIAN;
+    if (!o.accepted()) {
+      spdlog::warn("operator command {} from {} {}: {}", static_cast<int>(m.action()),
+                   m.issuer().to_string(), o.kind == Outcome::kRefused ? "refused" : "ignored",
+                   o.reason);
+    } else if (!jog) {
+      spdlog::info("operator command {} from {} accepted", static_cast<int>(m.action()),
+                   m.issuer().to_string());
+    }
+    publish_status(core_.status());
+  }
+
+  void on_cycle(const GatewayJointState& j, const GatewayStatus& s) {
+    msg::JointState js;
+    js.header().stamp_ns(runtime::now_ns());
+    js.header().frame_id("base");
+    js.header().seq(++joint_seq_);
+    js.cycle_index(j.cycle_index);
+    static const std::vector<std::string> names = {"j1", "j2", "j3", "j4", "j5", "j6", "turntable"};
+    std::vector<eprosima::fastrtps::fixed_string<32>> n(names.begin(), names.end());
+    js.name(n);
+    std::vector<double> q(j.position.data(), j.position.data() + 6);
+    q.push_back(j.turntable_angle);
+    js.position(q);
+    js.velocity(std::vector<double>(j.velocity.data(), j.velocity.data() + 6));
+    js.commanded_velocity(std::vector<double>(j.commanded.data(), j.commanded.data() + 6));
+    joint_pub_.publish(js);
+    bool changed = false;
+    {
+      std::lock_guard lock(status_mutex_);
+      changed = s.mode != last_mode_;
+    }
+    if (changed) publish_status(s);
+  }
+
+  void publish_status(const GatewayStatus& s) {
+    std::lock_guard lock(status_mutex_);
+    msg::RobotStatus m;
+    m.header().stamp_ns(runtime::now_ns());
+    m.header().frame_id("base");
+    m.header().seq(++status_seq_);
+    m.mode(to_msg(s.mode));
+    m.controller_connected(s.controller_connected);
+    m.active_limits(s.active_limits);
+    m.fault_code(s.controller_faults);
+    m.stop_reason(s.stop_reason.substr(0, 255));
+    m.jacobian_condition(s.jacobian_condition);
+    m.command_age_ms(s.command_age_ms);
+    m.commands_refused(s.commands_refused);
+    status_pub_.publish(m);
+    if (s.mode != last_mode_) {
+      spdlog::info("mode {} -> {}{}", to_string(last_mode_), to_string(s.mode),
+                   s.stop_reason.empty() ? "" : " (stop reason: " + s.stop_reason + ")");
+      last_mode_ = s.mode;
+    }
+    auto& h = ctx_.health();
+    h.set_stat("mode", static_cast<double>(m.mode()));
+    h.set_stat("refused", static_cast<double>(s.commands_refused));
+    h.set_stat("condition", s.jacobian_condition);
+    if (!s.controller_connected) {
+      h.set(msg::HEALTH_WARNING, "controller not connected");
+    } else if (s.mode == Mode::kFault) {
+      h.set(msg::HEALTH_WARNING, "stopped: " + s.stop_reason);
+    } else {
+      h.set(msg::HEALTH_OK, to_string(s.mode));
+    }
+  }
+
+  runtime::Context& ctx_;
+  const GatewayConfig& config_;
+  SteadyClock clock_;
+  GatewayCore core_;
+  ControllerClient client_;
+  runtime::Publisher<msg::JointState> joint_pub_;
+  runtime::Publisher<msg::RobotStatus> status_pub_;
+  std::mutex status_mutex_;
+  Mode last_mode_ = Mode::kDisconnected;
+  uint64_t joint_seq_ = 0, status_seq_ = 0;
+  runtime::Subscriber<msg::VelocityScrew> screw_sub_;
+  runtime::Subscriber<msg::OperatorCommand> command_sub_;
+};
+
+}  // namespace
+}  // namespace vigor::gateway
+
+int main(int argc, char** argv) {
+  return vigor::runtime::component_main<vigor::gateway::RobotGateway,
+                                        vigor::gateway::GatewayConfig>(
+      argc, argv, "robot_gateway",
+      "Robot gateway: velocity screws in, joint velocities to the controller over TCP, with the "
+      "safety chain (deadline, clamps, joint limits, singularity guard, arm/disarm).");
+}

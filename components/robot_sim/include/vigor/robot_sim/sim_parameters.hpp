@@ -1,0 +1,49 @@
+#pragma once
+// Every parameter of robot_sim, declared once with default, description and range
+// (robot_sim --print-config lists them as a YAML file).
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "vigor/kinematics/types.hpp"
+#include "vigor/runtime/parameters.hpp"
+
+namespace vigor::robot_sim {
+
+struct SimParameters {
+  std::string name;
+  std::string address;  // to listen on
+  int port = 0;         // 0: any free port (printed at start)
+  double cycle_ms = 4;
+  int watchdog_missed_cycles = 5;
+  int rearm_fresh_cycles = 5;
+  double command_latency_ms = 0;
+  double speed_scale = 1;                  // fraction of the nominal joint speed limits
+  std::vector<double> acceleration_limit;  // rad/s^2 per joint
+  std::vector<double> stop_deceleration;   // rad/s^2 per joint, the watchdog's stop
+  double encoder_noise = 0;                // rad, standard deviation
+  int noise_seed = 1;
+  std::vector<double> initial_joints;                  // rad
+  std::vector<double> camera_from_flange_translation;  // m
+  std::vector<double> camera_from_flange_rotation;     // rotation vector, rad
+  bool turntable_enabled = false;
+  double turntable_angle = 0;  // rad, initial (and target until told otherwise)
+  double turntable_speed = 0;  // rad/s, 0 = steps at once
+  std::vector<double> base_from_turntable_translation;
+  std::vector<double> base_from_turntable_rotation;
+  std::string csv_log;  // "" = no log
+
+  // Binds every field to `params` (defaults applied at once).
+  void declare(runtime::Parameters& params);
+  // Cross-field checks the per-key ranges cannot express; throws runtime::ConfigError.
+  void validate() const;
+
+  kinematics::JointVector initial_q() const;
+  kinematics::JointVector acceleration() const;
+  kinematics::JointVector deceleration() const;
+  Eigen::Isometry3d camera_from_flange() const;
+  Eigen::Isometry3d base_from_turntable() const;
+};
+
+}  // namespace vigor::robot_sim
