@@ -26,6 +26,14 @@
         <transport_id>vigor_udp</transport_id>
       </userTransports>
       <useBuiltinTransports>false</useBuiltinTransports>
+      <builtin>
+        <discovery_config>
+          <!-- Announce every second (default 3 s): a participant that starts late, or whose
+               first announcements were missed, is found within about 1 s. -->
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          <leaseDuration><sec>10</sec></leaseDuration>
+        </discovery_config>
+      </builtin>
     </rtps>
   </participant>
 </profiles>
