@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
   CLI::App app{"The eye-in-hand experiment on a running cell: teach, move away, arm, servo home, "
                "report the final error of the robot's position. Exit 0 on convergence.",
                "eye_in_hand_demo"};
-  std::vector<double> offset_deg = {4, 3, -4, 5, 6, 8};
+  std::vector<double> offset_deg = {5, 4, -5, 6, 7, 9};
   double timeout_s = 90, tolerance_mm = 0.5, tolerance_deg = 0.1, min_offset_mm = 50,
          min_offset_deg = 10;
   int domain = -1;
@@ -184,14 +184,17 @@ int main(int argc, char** argv) {
     cell.send(msg::OP_ARM, "robot_gateway");
     if (!wait_until("armed", 5, [&] { return cell.mode() == msg::ROBOT_ARMED; })) return 1;
     int converged_reads = 0;
-    const bool converged = wait_until("pose_servo converged", timeout_s, [&] {
+    bool faulted = false;
+    bool converged = wait_until("pose_servo converged", timeout_s, [&] {
       if (cell.mode() == msg::ROBOT_FAULT) {
         spdlog::error("the robot stopped: {}", cell.stop_reason());
-        return false;
+        faulted = true;
+        return true;
       }
       converged_reads = cell.stat("pose_servo.converged") == 1 ? converged_reads + 1 : 0;
       return converged_reads >= 25;  // 0.5 s of consecutive converged reports
     });
+    converged = converged && !faulted;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cell.send(msg::OP_DISARM, "robot_gateway");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));

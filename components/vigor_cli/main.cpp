@@ -49,10 +49,12 @@ int launch_main(int argc, char** argv) {
   CLI::App app{"Start the processes of a launch file; stop them all on Ctrl-C or when a required "
                "one dies. Exit code 0 only if every process stopped cleanly.",
                "vigor launch"};
-  std::string file;
+  std::vector<std::string> files;
   vigor::launch::LaunchOptions options;
   std::string log_level = "info";
-  app.add_option("file", file, "Launch file (YAML, see docs/launch.md)")->required();
+  app.add_option("files", files,
+                 "Launch files (YAML, see docs/launch.md); several are joined in order")
+      ->required();
   app.add_option("--domain", options.domain_id, "DDS domain id, overriding the file's")
       ->check(CLI::Range(0, 232));
   app.add_option("--dds-profiles", options.dds_profiles, "Fast DDS XML profiles for every process");
@@ -61,7 +63,10 @@ int launch_main(int argc, char** argv) {
   vigor::runtime::setup_logging("launch", log_level);
   options.bin_dir = self_dir().string();
   try {
-    const auto lf = vigor::launch::load_launch_file(file, options.bin_dir);
+    auto lf = vigor::launch::load_launch_file(files[0], options.bin_dir);
+    for (size_t i = 1; i < files.size(); ++i) {
+      vigor::launch::append(lf, vigor::launch::load_launch_file(files[i], options.bin_dir));
+    }
     return vigor::launch::run_launch(lf, options);
   } catch (const vigor::runtime::ConfigError& e) {
     spdlog::error("{}", e.what());

@@ -185,4 +185,23 @@ LaunchFile load_launch_file(const std::string& path, const std::string& bin_dir)
   return lf;
 }
 
+void append(LaunchFile& into, const LaunchFile& more) {
+  if (more.domain_id && into.domain_id && *more.domain_id != *into.domain_id) {
+    throw ConfigError(more.path + ": domain " + std::to_string(*more.domain_id) + " differs from " +
+                      into.path + "'s " + std::to_string(*into.domain_id));
+  }
+  if (!into.domain_id) into.domain_id = more.domain_id;
+  for (const auto& [k, v] : more.env) into.env[k] = v;
+  for (const auto& p : more.processes) {
+    for (const auto& q : into.processes) {
+      if (q.name == p.name) {
+        throw ConfigError(more.path + ":" + std::to_string(p.line) + ": process '" + p.name +
+                          "' is already in " + into.path);
+      }
+    }
+    into.processes.push_back(p);
+  }
+  into.name += "+" + more.name;
+}
+
 }  // namespace vigor::launch

@@ -42,4 +42,8 @@ struct LaunchFile {
 // folder) and ${VAR} (environment) are substituted in commands, args and env values.
 LaunchFile load_launch_file(const std::string& path, const std::string& bin_dir);
 
+// Appends `more`'s processes (and environment) to `into`: a cell file plus an experiment file.
+// Throws ConfigError if a process name is used in both, or the domains differ.
+void append(LaunchFile& into, const LaunchFile& more);
+
 }  // namespace vigor::launch

@@ -1,0 +1,277 @@
+// sim_camera: the eye-in-hand camera of the simulated cell. Renders the part from the latest
+// robot/joint_state at exposure time (FK -> flange -> camera, vigor_cell_view), stamps the frame
+// with the exposure time and publishes it latency_ms later on camera/<id>/frame (loaned),
+// camera/<id>/image (compact, only while someone listens) and camera/<id>/info (latched).
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "vigor/convert/convert.hpp"
+#include "vigor/runtime/component.hpp"
+#include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/subscriber.hpp"
+#include "vigor/runtime/time.hpp"
+#include "vigor/sim/delay_line.hpp"
+#include "vigor/sim/eye_in_hand_view.hpp"
+
+namespace vigor::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct SimCameraConfig {
+  CellViewConfig view;
+  std::string camera_id, frame_id, joint_state_topic;
+  double rate_hz = 0, latency_ms = 0, joint_state_timeout_ms = 0;
+
+  void declare(runtime::Parameters& p) {
+    view.declare(p);
+    p.declare("camera_id", camera_id, "cam0",
+              "<id> of the topics camera/<id>/frame, camera/<id>/image, camera/<id>/info");
+    p.declare("frame_id", frame_id, "camera", "frame id of the images (the camera's optical frame)");
+    p.declare("topics.joint_state", joint_state_topic, "robot/joint_state",
+              "JointState input: 6 arm joints, then the turntable (by name 'turntable', else 7th)");
+    p.declare("rate_hz", rate_hz, 25.0, "frame rate (exposures per second)", {1.0, 100.0});
+    p.declare("latency_ms", latency_ms, 0.0,
+              "exposure-to-publish latency: a frame stamped with its exposure time is published "
+              "this long after it (rendering included)",
+              {0.0, 1000.0});
+    p.declare("joint_state_timeout_ms", joint_state_timeout_ms, 500.0,
+              "a joint state older than this is reported stale (WARNING; frames go on)",
+              {1.0, 60000.0});
+  }
+};
+
+template <size_t N>
+void copy_string(std::array<char, N>& to, const std::string& from) {
+  to.fill('\0');
+  std::memcpy(to.data(), from.data(), std::min(from.size(), N - 1));
+}
+
+struct Exposure {
+  int64_t stamp_ns = 0;
+  cv::Mat image;
+};
+
+class SimCamera {
+ public:
+  SimCamera(runtime::Context& ctx, const SimCameraConfig& config)
+      : ctx_(ctx),
+        config_(config),
+        view_(EyeInHandView::from_config(config.view)),
+        period_(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz))),
+        latency_(std::chrono::nanoseconds(static_cast<int64_t>(config.latency_ms * 1e6))),
+        frame_pub_(ctx.participant(), topic("frame"), runtime::QosKind::kImageFrame),
+        image_pub_(ctx.participant(), topic("image"), runtime::QosKind::kImage),
+        info_pub_(ctx.participant(), topic("info"), runtime::QosKind::kLatched),
+        joint_sub_(ctx.participant(), config.joint_state_topic, runtime::QosKind::kState,
+                   [this](const msg::JointState& m, const runtime::SampleMeta&) {
+                     on_joint_state(m);
+                   }),
+        delay_line_([this](Exposure& e) {
+          try {
+            publish(e);
+          } catch (const std::exception& ex) {
+            spdlog::error("sim_camera: publishing failed: {}", ex.what());
+          }
+        }) {
+    publish_info();
+    ctx.health().set(msg::HEALTH_WARNING, "waiting for " + config.joint_state_topic);
+    last_report_ = Clock::now();
+    render_thread_ = std::thread([this] { render_loop(); });
+    ctx.every(std::chrono::seconds(1), [this] { report(); });
+    const auto& k = view_.camera().intrinsics();
+    spdlog::info("sim_camera: {}x{} at {} Hz, latency {} ms, on camera/{}/{{frame,image,info}}",
+                 k.width, k.height, config.rate_hz, config.latency_ms, config.camera_id);
+  }
+
+  ~SimCamera() {
+    {
+      std::lock_guard lock(stop_mutex_);
+      stopping_ = true;
+    }
+    stop_changed_.notify_all();
+    if (render_thread_.joinable()) render_thread_.join();
+    delay_line_.stop();
+  }
+  SimCamera(const SimCamera&) = delete;
+  SimCamera& operator=(const SimCamera&) = delete;
+
+ private:
+  std::string topic(const char* leaf) const { return "camera/" + config_.camera_id + "/" + leaf; }
+
+  void publish_info() {
+    msg::CameraInfo info = convert::to_camera_info(view_.camera().intrinsics());
+    info.header().stamp_ns(runtime::now_ns());
+    info.header().frame_id(config_.frame_id);
+    info_pub_.publish(info);
+  }
+
+  void on_joint_state(const msg::JointState& m) {
+    std::vector<std::string> names;
+    names.reserve(m.name().size());
+    for (const auto& n : m.name()) names.push_back(n.to_string());
+    std::string why;
+    auto joints = cell_joints_from(names, m.position(), &why);
+    std::lock_guard lock(joints_mutex_);
+    if (!joints) {
+      ++rejected_joint_states_;
+      if (rejected_joint_states_ == 1 || rejected_joint_states_ % 100 == 0) {
+        spdlog::warn("{}: joint state refused ({} so far): {}", config_.joint_state_topic,
+                     rejected_joint_states_, why);
+      }
+      return;
+    }
+    latest_ = *joints;
+    last_joint_rx_ = Clock::now();
+  }
+
+  // Exposures on a fixed grid of period_; an overrun skips the missed exposures (a real camera
+  // drops frames), it never bursts to catch up.
+  void render_loop() {
+    auto next = Clock::now();
+    std::unique_lock stop_lock(stop_mutex_);
+    while (!stopping_) {
+      next += period_;
+      if (stop_changed_.wait_until(stop_lock, next, [this] { return stopping_; })) break;
+      if (Clock::now() - next > period_) next = Clock::now();
+      stop_lock.unlock();
+      try {
+        expose();
+      } catch (const std::exception& e) {
+        spdlog::error("sim_camera: rendering failed: {}", e.what());
+        ctx_.health().set(msg::HEALTH_CRITICAL, std::string("rendering failed: ") + e.what());
+      }
+      stop_lock.lock();
+    }
+  }
+
+  void expose() {
+    std::optional<CellJoints> joints;
+    {
+      std::lock_guard lock(joints_mutex_);
+      joints = latest_;
+    }
+    if (!joints) return;  // no joint state yet: no image
+    Exposure e;
+    // Stamp first: publishing at exposed + latency is then never less than latency after it.
+    e.stamp_ns = runtime::now_ns();
+    const auto exposed = Clock::now();
+    e.image = view_.render(joints->q, joints->turntable_angle.value_or(config_.view.turntable_angle));
+    const double render_ms = std::chrono::duration<double, std::milli>(Clock::now() - exposed).count();
+    {
+      std::lock_guard lock(stats_mutex_);
+      render_ms_sum_ += render_ms;
+      ++rendered_;
+    }
+    delay_line_.push(exposed + latency_, std::move(e));
+  }
+
+  // On the delay line's thread, latency_ after the exposure.
+  void publish(Exposure& e) {
+    const uint64_t seq = ++seq_;
+    if (msg::ImageFrame* frame = frame_pub_.loan()) {
+      frame->stamp_ns(e.stamp_ns);
+      frame->seq(seq);
+      copy_string(frame->frame_id(), config_.frame_id);
+      frame->is_bigendian(0);
+      convert::fill_image_frame(*frame, e.image, "mono8");
+      frame_pub_.publish_loan(frame);
+    } else {
+      ++no_loan_;
+    }
+    if (image_pub_.matched() > 0) {
+      image_.header().stamp_ns(e.stamp_ns);
+      image_.header().seq(seq);
+      image_.header().frame_id(config_.frame_id);
+      image_.is_bigendian(0);
+      convert::fill_image(image_, e.image, "mono8");
+      image_pub_.publish(image_);
+    }
+    ++published_;
+  }
+
+  void report() {
+    const auto now = Clock::now();
+    const double dt = std::chrono::duration<double>(now - last_report_).count();
+    last_report_ = now;
+    const uint64_t published = published_.load();
+    double render_ms = 0;
+    {
+      std::lock_guard lock(stats_mutex_);
+      if (rendered_ > 0) render_ms = render_ms_sum_ / static_cast<double>(rendered_);
+      render_ms_sum_ = 0;
+      rendered_ = 0;
+    }
+    auto& h = ctx_.health();
+    h.set_stat("fps", dt > 0 ? static_cast<double>(published - published_at_report_) / dt : 0.0);
+    h.set_stat("render_ms", render_ms);
+    h.set_stat("published", static_cast<double>(published));
+    h.set_stat("dropped_no_loan", static_cast<double>(no_loan_.load()));
+    h.set_stat("latency_ms", config_.latency_ms);
+    published_at_report_ = published;
+
+    bool have_joints = false;
+    double age_ms = 0;
+    {
+      std::lock_guard lock(joints_mutex_);
+      have_joints = latest_.has_value();
+      age_ms = std::chrono::duration<double, std::milli>(now - last_joint_rx_).count();
+      h.set_stat("rejected_joint_states", static_cast<double>(rejected_joint_states_));
+    }
+    if (!have_joints) {
+      h.set(msg::HEALTH_WARNING, "waiting for " + config_.joint_state_topic);
+    } else if (age_ms > config_.joint_state_timeout_ms) {
+      h.set(msg::HEALTH_WARNING, config_.joint_state_topic + " stale: last one " +
+                                     std::to_string(static_cast<int>(age_ms)) + " ms ago");
+    } else {
+      h.set(msg::HEALTH_OK, "rendering");
+    }
+  }
+
+  runtime::Context& ctx_;
+  const SimCameraConfig& config_;
+  EyeInHandView view_;  // the render thread's alone after construction
+  const Clock::duration period_;
+  const Clock::duration latency_;
+
+  runtime::Publisher<msg::ImageFrame> frame_pub_;
+  runtime::Publisher<msg::Image> image_pub_;
+  runtime::Publisher<msg::CameraInfo> info_pub_;
+  msg::Image image_;  // reused by publish(): its buffer keeps its capacity
+
+  std::mutex joints_mutex_;
+  std::optional<CellJoints> latest_;
+  Clock::time_point last_joint_rx_{};
+  uint64_t rejected_joint_states_ = 0;
+
+  std::mutex stats_mutex_;
+  double render_ms_sum_ = 0;
+  uint64_t rendered_ = 0;
+  std::atomic<uint64_t> seq_{0}, published_{0}, no_loan_{0};
+  uint64_t published_at_report_ = 0;
+  Clock::time_point last_report_;
+
+  runtime::Subscriber<msg::JointState> joint_sub_;
+  DelayLine<Exposure> delay_line_;
+  std::mutex stop_mutex_;
+  std::condition_variable stop_changed_;
+  bool stopping_ = false;
+  std::thread render_thread_;
+};
+
+}  // namespace
+}  // namespace vigor::sim
+
+int main(int argc, char** argv) {
+  return vigor::runtime::component_main<vigor::sim::SimCamera, vigor::sim::SimCameraConfig>(
+      argc, argv, "sim_camera",
+      "Simulated eye-in-hand camera: renders the part from robot/joint_state and publishes "
+      "camera/<id>/frame, /image and /info with a configurable rate and latency.");
+}

@@ -1,0 +1,33 @@
+# The simulated eye-in-hand cell of paper §2 on one machine: the VME-side controller simulator,
+# the robot gateway, the simulated camera, the edge tracker and the pose servo.
+#   vigor launch deploy/cell-eye-in-hand.yaml            (then drive it with `vigor op`)
+# Needs VIGOR_RUN_DIR (where the taught target is kept), e.g. VIGOR_RUN_DIR=/tmp/cell.
+name: eye-in-hand
+processes:
+  - name: robot_sim
+    command: robot_sim
+    pass_name: false     # not a DDS component: no --name, no heartbeat
+    ready: started
+    args: [--set, link.port=30010]
+  - name: robot_gateway
+    command: robot_gateway
+    args: [--set, controller.port=30010,
+           # slow operator moves, so that the tracker follows them
+           --set, move.speed_fraction=0.01]
+  - name: sim_camera
+    command: sim_camera
+    args: [--set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
+           --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
+           --set, camera_id=eye, --set, rate_hz=25, --set, latency_ms=20]
+  - name: edge_tracker
+    command: edge_tracker
+    args: [--set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
+           --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
+           # commissioning: roughly where the part is, 5 mm and 2 degrees off the truth
+           --set, "initial_pose=[0.00397627, -0.003, 0.36464, 0.0155833, 3.11631, -0.0389583]"]
+  - name: pose_servo
+    command: pose_servo
+    args: [--set, "target_file=${VIGOR_RUN_DIR}/pose_servo_target.yaml",
+           --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
+           --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
+           --set, "camera_from_flange=[0, 0.08, -0.05, 0, 0, 0]"]
