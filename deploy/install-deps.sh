@@ -16,14 +16,19 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libzstd-dev liblz4-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # two-host tests (network namespaces, link cuts, loss) and the MCAP cross-check (node, npm)
-  iproute2 nftables procps nodejs npm
+  # two-host tests (network namespaces, link cuts, loss)
+  iproute2 nftables procps
 )
 
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+
+# The MCAP cross-check needs node and npm: any install will do (a machine may carry another
+# vendor's nodejs, which bundles npm and conflicts with Debian's npm package).
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages present"
