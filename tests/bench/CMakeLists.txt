@@ -1,0 +1,1 @@
+vigor_add_all_subdirectories()
