@@ -19,8 +19,9 @@ void apply_common(Qos& q, QosKind kind, std::chrono::milliseconds deadline) {
   q.history().depth = 1;
   q.reliability().kind = RELIABLE_RELIABILITY_QOS;
   q.durability().kind = VOLATILE_DURABILITY_QOS;
-  // Data sharing only for the plain image type: with it a reliable reader that stops reading
-  // can block its writer (FIELD-NOTES), and small samples gain nothing from it.
+  // Data sharing only for the plain image type: small samples gain nothing from it, and with a
+  // KEEP_ALL history a reader that stops reading blocks its writer (measured with Fast DDS 2.9.1,
+  // tests/dds_qos: with KEEP_LAST, as here, neither reliability nor data sharing blocks).
   q.data_sharing().off();
   switch (kind) {
     case QosKind::kImageFrame:
