@@ -1,0 +1,119 @@
+#pragma once
+// `vigor record`: follows discovery (TopicGraph), subscribes raw to every wanted topic with a
+// QoS its writers accept, and writes each sample's CDR payload to MCAP (log time = reception,
+// publish time = source stamp). DDS listener threads only copy the payload into a bounded queue;
+// one writer thread feeds the SplitWriter (compression and fdatasync happen there) and closes a
+// chunk at least every `chunk_max_age`, so after kill -9 at most that much is lost.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "vigor/raw/raw_subscriber.hpp"
+#include "vigor/raw/topic_graph.hpp"
+#include "vigor/recorder/split_writer.hpp"
+#include "vigor/recorder/topic_filter.hpp"
+
+namespace vigor::recorder {
+
+struct RecordOptions {
+  std::filesystem::path output;
+  TopicFilter filter;
+  SplitOptions split;
+  mcap::Compression compression = mcap::Compression::kZstd;
+  std::chrono::nanoseconds chunk_max_age = std::chrono::milliseconds(900);
+  std::uint64_t queue_bytes = 512ull << 20;  // samples waiting for the writer thread
+  std::chrono::nanoseconds progress_period = std::chrono::seconds(5);
+  runtime::ParticipantOptions participant{"vigor_record", -1, "", "vigor_participant"};
+};
+
+struct TopicReport {
+  std::string topic;
+  std::string type_name;
+  std::uint64_t received = 0;
+  std::uint64_t sequence_gaps = 0;    // samples missing between a writer's sequence numbers
+  std::uint64_t middleware_lost = 0;  // SampleLost status of the raw reader
+  std::uint64_t queue_dropped = 0;    // received but dropped: the writer thread fell behind
+  std::uint64_t lost() const { return std::max(sequence_gaps, middleware_lost); }
+};
+
+struct RecordReport {
+  std::vector<std::filesystem::path> files;
+  std::uint64_t messages_written = 0;
+  std::uint64_t bytes_written = 0;
+  std::vector<TopicReport> topics;
+  std::string error;  // non-empty: recording stopped on a write error (disk full)
+  std::uint64_t lost() const;
+  std::uint64_t dropped() const;
+};
+
+class Recorder {
+ public:
+  explicit Recorder(RecordOptions options);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  // Records until `stop()` returns true or a write fails; then stops the readers, drains the
+  // queue and closes the file(s).
+  RecordReport run(const std::function<bool()>& stop);
+
+ private:
+  struct Queued {
+    std::size_t topic_key = 0;
+    mcap::Timestamp log_time = 0;
+    mcap::Timestamp publish_time = 0;
+    std::uint32_t sequence = 0;
+    std::vector<std::uint8_t> data;
+  };
+  struct Subscription {
+    std::string topic;
+    std::string type_name;
+    std::size_t topic_key = 0;
+    std::unique_ptr<raw::RawSubscriber> reader;
+    std::mutex sequence_mutex;  // listener threads
+    std::map<std::array<std::uint8_t, 16>, std::uint64_t> last_sequence;  // per writer GUID
+    std::atomic<std::uint64_t> received{0};
+    std::atomic<std::uint64_t> gaps{0};
+    std::atomic<std::uint64_t> dropped{0};
+    std::uint64_t middleware_lost = 0;  // the reader's count, kept when it is deleted
+  };
+
+  void subscribe_new_topics();
+  void on_sample(Subscription* sub, std::span<const std::uint8_t> payload,
+                 const raw::RawSampleInfo& info);
+  void writer_loop();
+  void log_progress();
+  RecordReport report() const;
+
+  RecordOptions options_;
+  raw::TopicGraph graph_;
+  SplitWriter files_;
+  std::map<std::string, std::string> ignored_;  // topic → why (logged once)
+
+  mutable std::mutex subscriptions_mutex_;
+  std::deque<Subscription> subscriptions_;  // deque: stable addresses for the listeners
+
+  std::mutex queue_mutex_;
+  std::condition_variable queue_changed_;
+  std::deque<Queued> queue_;
+  std::uint64_t queue_bytes_ = 0;
+  bool accepting_ = true;
+  bool draining_ = false;
+
+  std::atomic<bool> failed_{false};
+  std::string error_;  // set by the writer thread before failed_
+  std::thread writer_thread_;
+};
+
+}  // namespace vigor::recorder

@@ -1,0 +1,21 @@
+# vigor record / vigor play. Unit: topic selection, QoS metadata, playback plan, file splitting.
+vigor_add_gtest(test_record_core SOURCES test_record_core.cpp
+  DEPS vigor_record_dds vigor_msgs LABELS unit)
+
+# Against publishers in other processes: record → info / decode, kill -9 → recover, play →
+# typed subscriber, command refusal.
+vigor_add_gtest(test_record_play SOURCES test_record_play.cpp
+  DEPS vigor_record_dds vigor_idl_reflect vigor_runtime vigor_process vigor_test_support vigor_msgs
+  LABELS integration TIMEOUT 300)
+target_include_directories(test_record_play PRIVATE ${PROJECT_SOURCE_DIR}/tests/dds)
+add_dependencies(test_record_play vigor-record vigor-play vigor-bag vigor_test_topic_publisher)
+
+# Foxglove's readers (@mcap/core, @foxglove/omgidl-serialization) on a file vigor-record made
+# from real DDS samples; npm packages go into a folder this test owns. Skips without node.
+vigor_add_gtest(test_record_node_check SOURCES test_record_node_check.cpp
+  DEPS vigor_process vigor_test_support nlohmann_json::nlohmann_json
+  LABELS integration TIMEOUT 600)
+target_compile_definitions(test_record_node_check PRIVATE
+  VIGOR_MCAP_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}/tests/mcap"
+  VIGOR_RECORD_NPM_DIR="${CMAKE_CURRENT_BINARY_DIR}/mcap-npm")
+add_dependencies(test_record_node_check vigor-record vigor_test_topic_publisher)
