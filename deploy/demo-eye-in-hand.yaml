@@ -3,6 +3,12 @@
 #   vigor launch deploy/cell-eye-in-hand.yaml deploy/demo-eye-in-hand.yaml
 name: demo
 processes:
+  - name: recorder     # keeps the run for diagnosis: vigor bag info / vigor play / vigor topic
+    command: vigor-record
+    pass_name: false
+    ready: started
+    required: false
+    args: [-o, "${VIGOR_RUN_DIR}/demo.mcap"]
   - name: eye_in_hand_demo
     command: eye_in_hand_demo
     ready: started

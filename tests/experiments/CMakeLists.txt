@@ -1,0 +1,25 @@
+# Tracker experiments of issue 3 (rendered mock-up, ground truth known here only) and the
+# multi-process tests of `vigor track`.
+add_library(vigor_experiment_scenes STATIC scenes.cpp)
+target_compile_options(vigor_experiment_scenes PRIVATE ${VIGOR_WARNINGS})
+target_include_directories(vigor_experiment_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vigor_experiment_scenes PUBLIC vigor_geometry Eigen3::Eigen)
+
+vigor_add_executable(vigor_experiment
+  SOURCES vigor_experiment.cpp
+  DEPS vigor_experiment_scenes vigor_edge_tracking vigor_scene vigor_geometry CLI11::CLI11
+       nlohmann_json::nlohmann_json spdlog::spdlog ${OpenCV_LIBS})
+
+# Renders a short sequence into a folder and runs build/bin/vigor-track on it as a process.
+vigor_add_gtest(vigor_test_track_cli
+  SOURCES test_track_cli.cpp
+  DEPS vigor_experiment_scenes vigor_scene vigor_geometry ${OpenCV_LIBS}
+  LABELS integration TIMEOUT 300)
+add_dependencies(vigor_test_track_cli vigor-track)
+
+# Smoke run of the sequence experiment: correctness only (no timing).
+vigor_add_gtest(vigor_test_experiment_smoke
+  SOURCES test_experiment_smoke.cpp
+  DEPS nlohmann_json::nlohmann_json
+  LABELS integration TIMEOUT 300)
+add_dependencies(vigor_test_experiment_smoke vigor_experiment)
