@@ -1,6 +1,9 @@
 // vigor-gige-sim: a simulated GigE Vision camera on a local address, served through Aravis'
-// ArvGvFakeCamera, showing the diagonal ramp test pattern. Flags -i/-s/-r match the stock
-// arv-fake-gv-camera so that either can be the protocol peer of a test.
+// ArvGvFakeCamera. By default it shows the diagonal ramp test pattern; with --cell (parameter
+// source: cell) it subscribes robot/joint_state and every frame is the eye-in-hand camera's view
+// of the simulated cell (vigor_cell_view), so the eye-in-hand demo runs through the real GigE
+// Vision stack. Flags -i/-s/-r match the stock arv-fake-gv-camera so that either can be the
+// protocol peer of a test.
 
 #include <spdlog/spdlog.h>
 
@@ -13,6 +16,8 @@
 #include <vigor/gige_sim/simulated_camera.hpp>
 #include <vigor/runtime/parameters.hpp>
 
+#include "cell_frame_source.hpp"
+
 namespace {
 std::atomic<bool> g_stop{false};
 void request_stop(int /*signal*/) { g_stop = true; }
@@ -20,26 +25,37 @@ void request_stop(int /*signal*/) { g_stop = true; }
 
 int main(int argc, char** argv) {
   vigor::gige_sim::SimulatedCameraConfig config;
+  vigor::gige_sim::CellSourceConfig cell;
   vigor::runtime::Parameters parameters("gige_sim");
   vigor::gige_sim::declare_parameters(parameters, config);
+  cell.declare(parameters);
 
   CLI::App app{
       "vigor-gige-sim: a GigE Vision camera on a local address (Aravis ArvGvFakeCamera) "
-      "serving a Mono8 diagonal ramp test pattern"};
+      "serving a Mono8 diagonal ramp test pattern, or with --cell the simulated eye-in-hand "
+      "camera's view of the cell rendered from robot/joint_state"};
   std::string config_file;
   std::vector<std::string> overrides;
   bool print_defaults = false;
-  std::string address, serial;
-  int width = 0, height = 0;
+  bool cell_flag = false;
+  std::string address, serial, name = "gige_sim", dds_profiles;
+  int width = 0, height = 0, domain = -1;
   double frame_rate = 0.0, loss = -1.0;
   app.add_option("-c,--config", config_file, "YAML parameter file")->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "parameter override key=value (repeatable)");
   app.add_option("-i,--address", address, "local interface address (default 127.0.0.1)");
   app.add_option("-s,--serial", serial, "serial number (default VIGOR-SIM)");
-  app.add_option("--width", width, "sensor width (default 640)");
-  app.add_option("--height", height, "sensor height (default 480)");
+  app.add_option("--width", width, "sensor width (default 640; with --cell the camera_info's)");
+  app.add_option("--height", height, "sensor height (default 480; with --cell the camera_info's)");
   app.add_option("--frame-rate", frame_rate, "frames per second (default 30)");
   app.add_option("-r,--packet-loss", loss, "GVSP packets lost per thousand (default 0)");
+  app.add_flag("--cell", cell_flag,
+               "render the cell from robot/joint_state (same as --set source=cell)");
+  app.add_option("--name", name, "instance name (DDS participant and health, with --cell)");
+  app.add_option("--domain", domain, "DDS domain id (default: $VIGOR_DOMAIN_ID or 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--dds-profiles", dds_profiles,
+                 "Fast DDS XML profiles (default: $VIGOR_DDS_PROFILES or deploy/dds/one-host.xml)");
   app.add_flag("--print-defaults", print_defaults, "print the parameters as YAML, then exit");
   CLI11_PARSE(app, argc, argv);
 
@@ -50,6 +66,7 @@ int main(int argc, char** argv) {
   try {
     if (!config_file.empty()) parameters.load_file(config_file);
     for (const auto& o : overrides) parameters.set_override(o);
+    if (cell_flag) cell.source = "cell";
     if (!address.empty()) config.address = address;
     if (!serial.empty()) config.serial = serial;
     if (width > 0) config.width = width;
@@ -59,11 +76,37 @@ int main(int argc, char** argv) {
 
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
-    vigor::gige_sim::SimulatedGigeCamera camera(config);
+
+    std::unique_ptr<vigor::gige_sim::CellFrameSource> cell_source;
+    vigor::gige_sim::FrameSource source = vigor::gige_sim::diagonal_ramp_source();
+    if (cell.source == "cell") {
+      // The sensor is the calibrated camera's: a frame of another size would not match it.
+      const auto k = cell.view.intrinsics();
+      if ((width > 0 && width != k.width) || (height > 0 && height != k.height)) {
+        throw std::runtime_error("--width/--height " + std::to_string(config.width) + "x" +
+                                 std::to_string(config.height) + " differ from the camera_info's " +
+                                 std::to_string(k.width) + "x" + std::to_string(k.height));
+      }
+      config.width = k.width;
+      config.height = k.height;
+      cell_source = std::make_unique<vigor::gige_sim::CellFrameSource>(
+          cell, vigor::gige_sim::DdsOptions{name, domain, dds_profiles});
+      source = cell_source->frame_source();
+    }
+    vigor::gige_sim::SimulatedGigeCamera camera(config, source);
     std::cout << "vigor-gige-sim: serving " << config.serial << " on " << config.address
               << ":3956, " << config.width << "x" << config.height << " " << config.pixel_format
-              << " at " << config.frame_rate_hz << " Hz" << std::endl;
-    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+              << " at " << config.frame_rate_hz << " Hz"
+              << (cell_source ? ", rendering the cell from " + cell.joint_state_topic : "")
+              << std::endl;
+    auto next_beat = std::chrono::steady_clock::now();
+    while (!g_stop) {
+      if (cell_source && std::chrono::steady_clock::now() >= next_beat) {
+        cell_source->report(camera.frames_rendered());
+        next_beat += std::chrono::seconds(1);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
     std::cout << "vigor-gige-sim: stopped after " << camera.frames_rendered() << " frames"
               << std::endl;
     return 0;

@@ -31,3 +31,18 @@ vigor_add_gtest(test_calibrate_camera
   SOURCES test_calibrate_camera.cpp
   DEPS vigor_calibrate_camera vigor_geometry ${OpenCV_LIBS}
   LABELS unit TIMEOUT 300)
+
+# The camera_gige DDS component in its own process against the stock fake camera.
+vigor_add_gtest(test_camera_gige_component
+  SOURCES test_camera_gige_component.cpp
+  DEPS vigor_gige_test_support vigor_gige_sim vigor_runtime vigor_process vigor_test_support
+  LABELS integration TIMEOUT 300 RUN_SERIAL)
+add_dependencies(test_camera_gige_component camera_gige)
+
+# vigor-gige-sim --cell: the rendered cell through the GigE Vision stack.
+vigor_add_gtest(test_gige_sim_cell
+  SOURCES test_gige_sim_cell.cpp
+  DEPS vigor_gige_test_support vigor_gige_capture vigor_cell_view vigor_runtime vigor_process
+       vigor_test_support ${OpenCV_LIBS}
+  LABELS integration TIMEOUT 300 RUN_SERIAL)
+add_dependencies(test_gige_sim_cell vigor-gige-sim)

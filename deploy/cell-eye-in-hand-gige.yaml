@@ -1,0 +1,45 @@
+# The simulated eye-in-hand cell of cell-eye-in-hand.yaml with the camera behind the real GigE
+# Vision stack: vigor-gige-sim serves a GigE Vision camera on 127.0.0.1 (Aravis' ArvGvFakeCamera)
+# whose frames are the cell rendered from robot/joint_state, and camera_gige captures it through
+# Aravis and publishes camera/eye/{frame,image,info} as sim_camera would.
+#   vigor launch deploy/cell-eye-in-hand-gige.yaml       (then drive it with `vigor op`)
+#   vigor launch deploy/cell-eye-in-hand-gige.yaml deploy/demo-eye-in-hand.yaml
+# Needs VIGOR_RUN_DIR (where the taught target is kept), e.g. VIGOR_RUN_DIR=/tmp/cell.
+# GVCP's port 3956 on 127.0.0.1 must be free (no other fake camera running).
+name: eye-in-hand-gige
+processes:
+  - name: robot_sim
+    command: robot_sim
+    pass_name: false     # not a DDS component: no --name, no heartbeat
+    ready: started
+    args: [--set, link.port=30010]
+  - name: robot_gateway
+    command: robot_gateway
+    args: [--set, controller.port=30010,
+           # slow operator moves, so that the tracker follows them
+           --set, move.speed_fraction=0.01]
+  - name: gige_sim
+    command: vigor-gige-sim
+    # heartbeat: with --cell it publishes its health (WARNING until the first joint state)
+    args: [--cell, -i, 127.0.0.1, -s, VIGOR-EYE, --frame-rate, "25",
+           --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
+           --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml"]
+  - name: camera_gige
+    command: camera_gige
+    args: [--set, device=127.0.0.1,
+           # the fake camera does not answer packet-size negotiation (loopback: no MTU limit)
+           --set, gev.packet_size=8192,
+           --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
+           --set, camera_id=eye]
+  - name: edge_tracker
+    command: edge_tracker
+    args: [--set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
+           --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
+           # commissioning: roughly where the part is, 5 mm and 2 degrees off the truth
+           --set, "initial_pose=[0.00397627, -0.003, 0.36464, 0.0155833, 3.11631, -0.0389583]"]
+  - name: pose_servo
+    command: pose_servo
+    args: [--set, "target_file=${VIGOR_RUN_DIR}/pose_servo_target.yaml",
+           --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
+           --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
+           --set, "camera_from_flange=[0, 0.08, -0.05, 0, 0, 0]"]
