@@ -12,10 +12,11 @@ processes:
     command: robot_sim
     pass_name: false     # not a DDS component: no --name, no heartbeat
     ready: started
-    args: [--set, link.port=30010]
+    args: [--set, "link.port=${VIGOR_CONTROLLER_PORT:-30010}"]
   - name: robot_gateway
     command: robot_gateway
-    args: [--set, controller.port=30010,
+    args: [--set, "controller.port=${VIGOR_CONTROLLER_PORT:-30010}",
+           --set, controller.state_timeout_ms=100,
            # slow operator moves, so that the tracker follows them
            --set, move.speed_fraction=0.01]
   - name: gige_sim

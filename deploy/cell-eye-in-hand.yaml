@@ -8,10 +8,12 @@ processes:
     command: robot_sim
     pass_name: false     # not a DDS component: no --name, no heartbeat
     ready: started
-    args: [--set, link.port=30010]
+    args: [--set, "link.port=${VIGOR_CONTROLLER_PORT:-30010}"]   # watchdog: 5 missed cycles of 4 ms (the default)
   - name: robot_gateway
     command: robot_gateway
-    args: [--set, controller.port=30010,
+    args: [--set, "controller.port=${VIGOR_CONTROLLER_PORT:-30010}",
+           # a State 100 ms late means a lost link (default 50 ms; slack for a loaded 2-core PC)
+           --set, controller.state_timeout_ms=100,
            # slow operator moves, so that the tracker follows them
            --set, move.speed_fraction=0.01]
   - name: sim_camera

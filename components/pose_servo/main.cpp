@@ -182,14 +182,20 @@ class PoseServo {
     ctx_.health().set(msg::HEALTH_OK, "target taught");
   }
 
+  // Keeps the gateway fed between poses: the last screw again while its pose is fresh, zero once
+  // it is older than pose_timeout_ms. The gateway's deadline then watches this process (and the
+  // link), and this process watches the tracker.
   void on_idle_tick() {
     std::lock_guard lock(mutex_);
     const int64_t age_ns = runtime::monotonic_ns() - last_pose_rx_ns_;
     if (last_pose_rx_ns_ == 0 || age_ns > config_.pose_timeout_ms * 1e6) {
       last_good_.reset();
+      last_twist_.setZero();
       msg::TrackedPose none;
       publish_zero(none, "no pose for " + std::to_string(age_ns / 1000000) + " ms");
+      return;
     }
+    publish(last_source_, last_twist_);
   }
 
   void publish_zero(const msg::TrackedPose& source, const std::string& why) {
@@ -199,6 +205,10 @@ class PoseServo {
   }
 
   void publish(const msg::TrackedPose& source, const geometry::Vector6d& twist) {
+    if (&source != &last_source_) {
+      last_source_ = source;
+      last_twist_ = twist;
+    }
     msg::VelocityScrew s;
     s.header().stamp_ns(runtime::now_ns());
     s.header().frame_id("camera");
@@ -218,6 +228,8 @@ class PoseServo {
   std::optional<Eigen::Isometry3d> last_good_;
   int64_t last_pose_rx_ns_ = 0;
   uint64_t seq_ = 0;
+  msg::TrackedPose last_source_;  // the pose the last screw was computed from
+  geometry::Vector6d last_twist_ = geometry::Vector6d::Zero();
   runtime::Subscriber<msg::TrackedPose> pose_sub_;
   runtime::Subscriber<msg::OperatorCommand> command_sub_;
 };

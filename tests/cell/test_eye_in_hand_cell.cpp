@@ -22,7 +22,9 @@ TEST(EyeInHandCell, ServoesHomeFromAnOffsetStartWithinTolerance) {
       {vigor::test::bin("vigor"), "launch", vigor::test::source_dir() + "/deploy/cell-eye-in-hand.yaml",
        vigor::test::source_dir() + "/deploy/demo-eye-in-hand.yaml", "--domain",
        std::to_string(vigor::test::domain_id())},
-      {{"VIGOR_RUN_DIR", run_dir.string()}},
+      {{"VIGOR_RUN_DIR", run_dir.string()},
+       // A port of its own, so that a controller left running elsewhere cannot answer.
+       {"VIGOR_CONTROLLER_PORT", std::to_string(31000 + vigor::test::domain_id())}},
       [&](const std::string& line) {
         std::lock_guard lock(mutex);
         all += line + "\n";

@@ -61,6 +61,12 @@ TEST(LaunchFile, ErrorsNameTheFileLineAndKey) {
             dir + "/e5.yaml: processes: expected a non-empty list");
   EXPECT_EQ(error_of("e6.yaml", "processes:\n  - {name: a, command: '${NO_SUCH_VAR_X}'}\n"),
             dir + "/e6.yaml:2: processes[0].command: ${NO_SUCH_VAR_X} is not set in the environment");
+  EXPECT_EQ(load_launch_file(write_file("d1.yaml",
+                                        "processes:\n  - {name: a, command: '${NO_SUCH_VAR_X:-fallback}'}\n"),
+                             "/opt/bin")
+                .processes[0]
+                .command,
+            "fallback");
   EXPECT_EQ(error_of("e7.yaml", "domain: 999\nprocesses:\n  - {name: a, command: x}\n"),
             dir + "/e7.yaml:1: domain: expected a number in [0, 232]");
 }

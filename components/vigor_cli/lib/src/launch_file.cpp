@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -37,13 +38,20 @@ std::string substitute(const Ctx& c, const YAML::Node& n, const std::string& key
     if (in.compare(i, 2, "${") == 0) {
       const auto end = in.find('}', i);
       if (end == std::string::npos) fail(c, n, key, "unterminated ${ in '" + in + "'");
-      const std::string var = in.substr(i + 2, end - i - 2);
+      std::string var = in.substr(i + 2, end - i - 2);
+      std::optional<std::string> fallback;  // ${VAR:-default}
+      if (const auto dash = var.find(":-"); dash != std::string::npos) {
+        fallback = var.substr(dash + 2);
+        var = var.substr(0, dash);
+      }
       if (var == "LAUNCH_DIR") {
         out += c.launch_dir;
       } else if (var == "BIN_DIR") {
         out += c.bin_dir;
-      } else if (const char* v = std::getenv(var.c_str())) {
+      } else if (const char* v = std::getenv(var.c_str()); v && *v) {
         out += v;
+      } else if (fallback) {
+        out += *fallback;
       } else {
         fail(c, n, key, "${" + var + "} is not set in the environment");
       }

@@ -67,7 +67,12 @@ class Launch {
       }
       auto& r = running_.emplace_back();
       r.entry = &entry;
-      if (!start(r)) return stop_all("'" + entry.name + "' could not start", 1);
+      if (!start(r)) {
+        if (entry.required) return stop_all("'" + entry.name + "' could not start", 1);
+        spdlog::warn("optional process '{}' could not start; going on without it", entry.name);
+        r.child.reset();
+        continue;
+      }
       if (!wait_ready(r)) {
         if (auto s = r.child->poll()) {
           if (auto code = on_exit(r, *s)) return *code;
