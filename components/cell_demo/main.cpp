@@ -125,12 +125,14 @@ int main(int argc, char** argv) {
                "report the final error of the robot's position. Exit 0 on convergence.",
                "eye_in_hand_demo"};
   std::vector<double> offset_deg = {5, 4, -5, 6, 7, 9};
+  double settle_s = 3;
   double timeout_s = 90, tolerance_mm = 0.5, tolerance_deg = 0.1, min_offset_mm = 50,
          min_offset_deg = 10;
   int domain = -1;
   std::string log_level = "info", name;
   app.add_option("--offset-deg", offset_deg, "Joint offsets of the start from the target, deg")
       ->expected(6)->capture_default_str();
+  app.add_option("--settle", settle_s, "Seconds of tracking before teaching")->capture_default_str();
   app.add_option("--timeout", timeout_s, "Seconds allowed for the servo to converge")->capture_default_str();
   app.add_option("--tolerance-mm", tolerance_mm, "Final flange position error allowed")->capture_default_str();
   app.add_option("--tolerance-deg", tolerance_deg, "Final flange rotation error allowed")->capture_default_str();
@@ -154,6 +156,16 @@ int main(int argc, char** argv) {
       return 1;
     if (!wait_until("edge_tracker TRACKING", 30, [&] { return cell.stat("edge_tracker.tracking") == 1; }))
       return 1;
+    // The tracker starts off the truth and refines over its first frames: teaching before it has
+    // settled would store a biased target (seen as ~1 mm at the end). An operator waits too.
+    spdlog::info("letting the tracker settle for {} s", settle_s);
+    if (runtime::StopSignal::wait_for(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(settle_s))))
+      return 1;
+    if (cell.stat("edge_tracker.tracking") != 1) {
+      spdlog::error("the tracker lost the part while settling");
+      return 1;
+    }
     const JointVector q_target = *cell.joints();
 
     spdlog::info("step 1: teach by showing at the current pose");
