@@ -14,6 +14,9 @@ processes:
     args: [--set, "controller.port=${VIGOR_CONTROLLER_PORT:-30010}",
            # a State 100 ms late means a lost link (default 50 ms; slack for a loaded 2-core PC)
            --set, controller.state_timeout_ms=100,
+           # 250 ms here (default 100): on this shared 2-core simulation host the screw stream
+           # was once seen to pause for 107 ms (cause not found yet, see docs/results.md)
+           --set, screw.deadline_ms=250,
            # slow operator moves, so that the tracker follows them
            --set, move.speed_fraction=0.01]
   - name: sim_camera
