@@ -2,6 +2,7 @@
 vigor_add_library(vigor_geometry
   SOURCES
     src/se3.cpp
+    src/pose_mean.cpp
     src/distortion.cpp
     src/camera_model.cpp
     src/camera_info_yaml.cpp

@@ -12,6 +12,7 @@
 #include "vigor/runtime/time.hpp"
 #include "vigor/servo/pose_servo_law.hpp"
 #include "vigor/servo/taught_target.hpp"
+#include "vigor/servo/teach_window.hpp"
 
 namespace vigor::servo {
 namespace {
@@ -22,6 +23,8 @@ struct PoseServoConfig {
   std::vector<double> camera_from_flange;
   double pose_timeout_ms = 0, screw_deadline_ms = 0, idle_rate_hz = 0;
   PoseServoGains gains;
+  TeachWindowConfig teach;
+  double teach_max_rms_mm = 0, teach_max_rms_deg = 0;
 
   void declare(runtime::Parameters& p) {
     p.declare("pose_topic", pose_topic, "tracker/pose", "TrackedPose input");
@@ -29,7 +32,8 @@ struct PoseServoConfig {
     p.declare("command_topic", command_topic, "operator/command", "OperatorCommand input (TEACH)");
     p.declare("target_file", target_file, "pose_servo_target.yaml",
               "Where the taught target E_t is stored and reloaded from");
-    p.declare("model_file", model_file, "", "CAD model the tracker uses (its hash guards the target)");
+    p.declare("model_file", model_file, "",
+              "CAD model the tracker uses (its hash guards the target)");
     p.declare("camera_info_file", camera_info_file, "",
               "camera_info YAML of the camera (guards the target)");
     p.declare("camera_from_flange", camera_from_flange, {0, 0, 0, 0, 0, 0},
@@ -55,6 +59,20 @@ struct PoseServoConfig {
               "Converged below this translation error", {0.0, 1.0});
     p.declare("converged.rotation_rad", gains.converged_rotation_rad, 0.000872664626,
               "Converged below this rotation error", {0.0, 3.2});
+    p.declare("teach.window_frames", teach.frames, 50,
+              "TEACH stores the mean of the last this many TRACKING poses", {1, 10000});
+    p.declare("teach.min_frames", teach.min_frames, 10,
+              "TEACH is refused with fewer TRACKING poses since tracking (re)started", {1, 10000});
+    p.declare("teach.max_rms_mm", teach_max_rms_mm, 0.5,
+              "TEACH is refused while the window's poses spread more (the robot moves)",
+              {1e-6, 1000.0});
+    p.declare("teach.max_rms_deg", teach_max_rms_deg, 0.1, "Same for the rotation", {1e-6, 180.0});
+  }
+  TeachWindowConfig teach_window() const {
+    TeachWindowConfig c = teach;
+    c.max_rms_translation_m = teach_max_rms_mm * 1e-3;
+    c.max_rms_rotation_rad = teach_max_rms_deg * M_PI / 180.0;
+    return c;
   }
 };
 
@@ -64,14 +82,14 @@ class PoseServo {
       : ctx_(ctx),
         config_(config),
         dependencies_(current_dependencies(config)),
+        teach_window_(config.teach_window()),
         screw_pub_(ctx.participant(), config.screw_topic, runtime::QosKind::kCommand,
                    std::chrono::milliseconds(static_cast<int>(config.screw_deadline_ms))),
         pose_sub_(ctx.participant(), config.pose_topic, runtime::QosKind::kState,
                   [this](const msg::TrackedPose& m, const runtime::SampleMeta&) { on_pose(m); }),
-        command_sub_(ctx.participant(), config.command_topic, runtime::QosKind::kEvent,
-                     [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) {
-                       on_command(m);
-                     }) {
+        command_sub_(
+            ctx.participant(), config.command_topic, runtime::QosKind::kEvent,
+            [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); }) {
     ctx.health().set_stat("has_target", 0);
     load_target();
     ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.idle_rate_hz)),
@@ -127,11 +145,14 @@ class PoseServo {
     last_pose_rx_ns_ = runtime::monotonic_ns();
     if (!pose) {
       last_good_.reset();
-      publish_zero(m, m.status() == msg::TRACKING_OK ? "invalid pose: " + why
-                                                     : "tracker not tracking: " + m.reason().to_string());
+      teach_window_.clear();
+      publish_zero(m, m.status() == msg::TRACKING_OK
+                          ? "invalid pose: " + why
+                          : "tracker not tracking: " + m.reason().to_string());
       return;
     }
     last_good_ = *pose;
+    teach_window_.add(*pose);
     if (!target_) {
       publish_zero(m, "no target taught");
       return;
@@ -155,6 +176,7 @@ class PoseServo {
     if (m.action() == msg::OP_STOP) {
       spdlog::warn("STOP from {}: zero screws until a new pose arrives", m.issuer().to_string());
       last_good_.reset();
+      teach_window_.clear();
       return;
     }
     const bool fresh = last_pose_rx_ns_ > 0 &&
@@ -164,8 +186,14 @@ class PoseServo {
       ctx_.health().set(msg::HEALTH_WARNING, "TEACH refused: no fresh tracking pose");
       return;
     }
+    const TeachOutcome taught = teach_window_.teach();
+    if (!taught.target) {
+      spdlog::error("TEACH refused: {}", taught.refusal);
+      ctx_.health().set(msg::HEALTH_WARNING, "TEACH refused: " + taught.refusal);
+      return;
+    }
     TaughtTarget t;
-    t.camera_from_object = *last_good_;
+    t.camera_from_object = *taught.target;
     t.dependencies = dependencies_;
     t.taught_at_ns = runtime::now_ns();
     try {
@@ -178,7 +206,9 @@ class PoseServo {
     target_ = t.camera_from_object;
     ctx_.health().set_stat("has_target", 1);
     ctx_.health().beat();
-    spdlog::info("target taught and saved to {}", config_.target_file);
+    spdlog::info("target taught (mean of {} poses, rms {:.4f} mm, {:.4f} deg) and saved to {}",
+                 taught.frames, taught.spread.rms_translation_m * 1e3,
+                 taught.spread.rms_rotation_rad * 180.0 / M_PI, config_.target_file);
     ctx_.health().set(msg::HEALTH_OK, "target taught");
   }
 
@@ -190,6 +220,7 @@ class PoseServo {
     const int64_t age_ns = runtime::monotonic_ns() - last_pose_rx_ns_;
     if (last_pose_rx_ns_ == 0 || age_ns > config_.pose_timeout_ms * 1e6) {
       last_good_.reset();
+      teach_window_.clear();
       last_twist_.setZero();
       msg::TrackedPose none;
       publish_zero(none, "no pose for " + std::to_string(age_ns / 1000000) + " ms");
@@ -222,6 +253,7 @@ class PoseServo {
   runtime::Context& ctx_;
   const PoseServoConfig& config_;
   TargetDependencies dependencies_;
+  TeachWindow teach_window_;  // guarded by mutex_
   runtime::Publisher<msg::VelocityScrew> screw_pub_;
   std::mutex mutex_;
   std::optional<Eigen::Isometry3d> target_;

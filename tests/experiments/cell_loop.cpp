@@ -64,8 +64,9 @@ Eigen::Isometry3d CellLoop::base_from_camera() const {
 }
 
 bool CellLoop::teach() {
-  if (!last_good_) return false;
-  target_ = *last_good_;
+  const servo::TeachOutcome taught = teach_window_.teach();
+  if (!taught.target) return false;
+  target_ = *taught.target;
   return true;
 }
 
@@ -89,8 +90,10 @@ void CellLoop::deliver(const PendingFrame& frame) {
   if (!tracking_) {
     if (frame.result.status == tracking::TrackStatus::kLost) ++lost_frames_;
     last_good_.reset();
+    teach_window_.clear();
   } else {
     last_good_ = frame.result.camera_from_object;
+    teach_window_.add(*last_good_);
     if (target_) {
       const servo::ServoCommand c = servo::compute_command(*last_good_, *target_, config_.gains);
       screw.twist = c.twist;

@@ -28,6 +28,7 @@
 #include "vigor/robot_sim/arm_simulator.hpp"
 #include "vigor/robot_sim/cell.hpp"
 #include "vigor/servo/pose_servo_law.hpp"
+#include "vigor/servo/teach_window.hpp"
 #include "vigor/sim/eye_in_hand_view.hpp"
 #include "vigor/tracking/edge_tracker.hpp"
 
@@ -47,7 +48,8 @@ class CellLoop {
   // The operator's side (what `vigor op` sends).
   gateway::GatewayCore& gateway() { return gateway_; }
   void request_turntable(double angle) { turntable_.request(angle); }
-  // TEACH: the last TRACKING pose becomes the target; false (nothing changed) if there is none.
+  // TEACH as pose_servo: the mean of the recent TRACKING poses (teach_window.hpp) becomes the
+  // target; false (nothing changed) if the window refuses.
   bool teach();
 
   // What the cell reports.
@@ -106,6 +108,7 @@ class CellLoop {
   bool converged_ = false;
   std::optional<Eigen::Isometry3d> last_good_;  // the servo's last TRACKING pose
   std::optional<Eigen::Isometry3d> target_;
+  servo::TeachWindow teach_window_{servo::TeachWindowConfig{}};  // pose_servo's defaults
   int frames_ = 0, lost_frames_ = 0;
 };
 

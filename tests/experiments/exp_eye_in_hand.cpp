@@ -35,30 +35,42 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-// Realistic errors (issue 4): what each component is given differs from the truth.
+// Realistic errors (issue 4): what each component is given differs from the truth. Each is an
+// experiment parameter (`--set hand_eye_mm=0` ...), so that each error's share can be measured.
 struct InjectedErrors {
-  double hand_eye_mm = 5, hand_eye_deg = 2;  // camera -> end-effector given to the gateway
-  double intrinsics_fraction = 0.01;         // fx, fy, cx, cy given to the tracker, all 1 % high
-  double camera_latency_ms = 40;             // exposure to publication (the cell file: 20)
-  double encoder_noise_rad = 1e-5;           // std per joint and cycle (the cell's default: 1e-6)
-  double image_noise_sigma = 2;              // grey levels (the cell's default)
-  json describe() const {
-    return {{"hand_eye_mm", hand_eye_mm},
-            {"hand_eye_deg", hand_eye_deg},
-            {"intrinsics_fraction", intrinsics_fraction},
-            {"camera_latency_ms", camera_latency_ms},
-            {"encoder_noise_rad", encoder_noise_rad},
-            {"image_noise_sigma", image_noise_sigma}};
-  }
+  double hand_eye_mm, hand_eye_deg;  // camera -> end-effector given to the gateway
+  double intrinsics_fraction;        // fx, fy, cx, cy given to the tracker, all this much high
+  double camera_latency_ms;          // exposure to publication
+  double encoder_noise_rad;          // std per joint and cycle
+  double image_noise_sigma;          // grey levels
+  explicit InjectedErrors(const ExperimentOptions& o)
+      : hand_eye_mm(o.parameter("hand_eye_mm")),
+        hand_eye_deg(o.parameter("hand_eye_deg")),
+        intrinsics_fraction(o.parameter("intrinsics_fraction")),
+        camera_latency_ms(o.parameter("camera_latency_ms")),
+        encoder_noise_rad(o.parameter("encoder_noise_rad")),
+        image_noise_sigma(o.parameter("image_noise_sigma")) {}
 };
 
-// Keeps servoing after the demo's convergence criterion (0.5 s inside 0.1 mm / 0.05 deg of the
-// camera pose) before disarming, so that the final pose is the loop's rest, not a point of its
-// decay through the convergence band (time constant 1 s at the gain near the goal).
-constexpr double kExtraServoS = 3.0;
-constexpr double kSettleS = 3.0;  // tracker settling before teaching, as the demo
+experiments::Parameters cell_parameters() {
+  return {
+      {"hand_eye_mm", {5, "error of the camera -> end-effector translation given the gateway"}},
+      {"hand_eye_deg", {2, "error of the camera -> end-effector rotation"}},
+      {"intrinsics_fraction", {0.01, "fx, fy, cx, cy given the tracker this fraction high"}},
+      {"camera_latency_ms", {40, "exposure to publication (the cell file: 20)"}},
+      {"encoder_noise_rad", {1e-5, "joint encoder noise, std per cycle (the cell's: 1e-6)"}},
+      {"image_noise_sigma", {2, "image noise, grey levels (the cell's default)"}},
+      {"supersampling", {3, "the simulated camera's canvas pixels per image pixel, each way"}},
+      {"settle_s", {3, "tracker settling at the ready pose before teaching (the demo: 3)"}},
+      {"extra_servo_s", {3, "servoing on after the demo's convergence criterion"}},
+  };
+}
 
-CellLoopConfig cell_with_errors(const InjectedErrors& e, unsigned seed) {
+// extra_servo_s: servoing goes on after the demo's convergence criterion (0.5 s inside 0.1 mm /
+// 0.05 deg of the camera pose) before disarming, so that the final pose is the loop's rest, not a
+// point of its decay through the convergence band (time constant 1 s at the gain near the goal).
+
+CellLoopConfig cell_with_errors(const InjectedErrors& e, unsigned seed, int supersampling) {
   CellLoopConfig c =
       experiments::load_cell_config(experiments::source_path("deploy/cell-eye-in-hand.yaml"));
   // The gateway's hand-eye calibration: 5 mm along a generic direction, 2 deg about another.
@@ -82,6 +94,7 @@ CellLoopConfig cell_with_errors(const InjectedErrors& e, unsigned seed) {
   c.sim.noise_seed = static_cast<int>(seed);
   c.view.noise_sigma = e.image_noise_sigma;
   c.view.seed = static_cast<int>(seed);
+  c.view.supersampling = supersampling;
   return c;
 }
 
@@ -142,9 +155,10 @@ JointVector random_start(const CellLoop& cell, const JointVector& q_target, std:
 json eye_in_hand_repeatability(const ExperimentOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
   const int runs = options.runs > 0 ? options.runs : 10;
-  const InjectedErrors errors;
-  CellLoop cell(cell_with_errors(errors, options.seed));
-  experiments::settle_and_teach(cell, kSettleS);
+  const InjectedErrors errors(options);
+  CellLoop cell(
+      cell_with_errors(errors, options.seed, static_cast<int>(options.parameter("supersampling"))));
+  experiments::settle_and_teach(cell, options.parameter("settle_s"));
   const JointVector q_target = cell.true_joints();
   const Eigen::Isometry3d taught_flange = cell.base_from_flange();
   const Eigen::Isometry3d taught_camera = cell.base_from_camera();
@@ -153,7 +167,7 @@ json eye_in_hand_repeatability(const ExperimentOptions& options) {
 
   std::mt19937 rng(options.seed);
   experiments::HomingOptions homing;
-  homing.extra_servo_s = kExtraServoS;
+  homing.extra_servo_s = options.parameter("extra_servo_s");
   std::vector<Eigen::Isometry3d> flanges, cameras;
   json per_run = json::array();
   std::vector<double> seconds;
@@ -227,9 +241,7 @@ json eye_in_hand_repeatability(const ExperimentOptions& options) {
           {"seconds_median", seconds[seconds.size() / 2]},
           {"seconds_max", seconds.back()},
           {"per_run", per_run},
-          {"injected", errors.describe()},
-          {"settle_s", kSettleS},
-          {"extra_servo_s", kExtraServoS},
+          {"parameters", options.parameters_json()},
           {"taught_flange", pose_json(taught_flange)},
           {"frames", cell.frames()},
           {"lost_frames", cell.lost_frames()},
@@ -267,8 +279,9 @@ json eye_in_hand_turntable(const ExperimentOptions& options) {
   const int steps = options.runs > 0 ? options.runs : 15;
   constexpr double kStepDeg = 1.0;
   constexpr double kTableSpeedDegS = 2.0;  // a real table turns; the tracker follows the part
-  const InjectedErrors errors;
-  CellLoopConfig config = cell_with_errors(errors, options.seed);
+  const InjectedErrors errors(options);
+  CellLoopConfig config =
+      cell_with_errors(errors, options.seed, static_cast<int>(options.parameter("supersampling")));
   config.sim.turntable_enabled = true;
   config.sim.turntable_speed = kTableSpeedDegS * kDeg;
   config.view.turntable_enabled = true;
@@ -277,7 +290,7 @@ json eye_in_hand_turntable(const ExperimentOptions& options) {
                                           config.sim.base_from_turntable()};
 
   // The target is taught once, on the part; after each step the robot must follow the part.
-  experiments::settle_and_teach(cell, kSettleS);
+  experiments::settle_and_teach(cell, options.parameter("settle_s"));
   // The circle is fitted to the homed positions only: the taught pose is where the tracker was
   // taught, and the tracker's estimate of the same pose shifts after the first motion
   // (tracker_bias_change of eye_in_hand_repeatability); its distance to the circle is reported.
@@ -285,7 +298,7 @@ json eye_in_hand_turntable(const ExperimentOptions& options) {
   const Eigen::Isometry3d taught_flange = cell.base_from_flange();
   const Eigen::Isometry3d taught_camera = cell.base_from_camera();
   experiments::HomingOptions homing;
-  homing.extra_servo_s = kExtraServoS;
+  homing.extra_servo_s = options.parameter("extra_servo_s");
   json per_step = json::array();
   std::vector<double> seconds, from_ideal;
   std::string failure;
@@ -347,9 +360,8 @@ json eye_in_hand_turntable(const ExperimentOptions& options) {
           {"seconds_median", seconds.empty() ? 0.0 : seconds[seconds.size() / 2]},
           {"seconds_max", seconds.empty() ? 0.0 : seconds.back()},
           {"per_step", per_step},
-          {"injected", errors.describe()},
+          {"parameters", options.parameters_json()},
           {"turntable_speed_deg_s", kTableSpeedDegS},
-          {"extra_servo_s", kExtraServoS},
           {"frames", cell.frames()},
           {"lost_frames", cell.lost_frames()},
           {"simulated_s", cell.now_s()},
@@ -361,11 +373,11 @@ const experiments::Registration repeatability_registration{
     "eye_in_hand_repeatability",
     {"in-process cell: home from --runs (10) random starts with injected errors; spread and bias "
      "of the final flange poses (paper 2.5.2)",
-     eye_in_hand_repeatability}};
+     eye_in_hand_repeatability, cell_parameters()}};
 const experiments::Registration turntable_registration{
     "eye_in_hand_turntable",
     {"in-process cell: the part turned --runs (15) x 1 deg, homing after each step; circle fit "
      "to the final positions (paper 2.5.2)",
-     eye_in_hand_turntable}};
+     eye_in_hand_turntable, cell_parameters()}};
 
 }  // namespace

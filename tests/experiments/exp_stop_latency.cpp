@@ -143,7 +143,7 @@ json stop_latency(const ExperimentOptions& options) {
   if (!test::eventually([&] { return cell.pose_publisher().matched() > 0; }, 10s)) {
     throw std::runtime_error("pose_servo does not listen to tracker/pose\n" + cell.logs());
   }
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(1000ms);  // pose_servo teaches from >= 10 poses (25 at 40 ms)
   cell.command(msg::OP_TEACH, "pose_servo");
   if (!test::eventually(
           [&] { return cell.servo().find(std::regex("(target taught)")).has_value(); }, 5s)) {

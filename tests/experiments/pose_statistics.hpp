@@ -5,18 +5,13 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "vigor/geometry/pose_mean.hpp"
+
 namespace vigor::experiments {
 
-struct PoseSpread {
-  Eigen::Isometry3d mean = Eigen::Isometry3d::Identity();
-  double rms_translation_m = 0;  // sqrt(mean |t_i - mean t|^2)
-  double rms_rotation_rad = 0;   // same for the rotation vectors about the mean rotation
-};
-
-// Translation: about the mean translation. Rotation: the rotation vectors log(R_i R_0^T) about
-// their mean (R_0 the first pose; exact enough for the sub-degree spreads measured here).
-// Throws std::invalid_argument when `poses` is empty.
-PoseSpread spread_about_mean(const std::vector<Eigen::Isometry3d>& poses);
+// The spread of repeated final poses about their mean.
+using geometry::PoseSpread;
+using geometry::spread_about_mean;
 
 struct PoseOffset {
   double translation_m = 0, rotation_rad = 0;

@@ -29,5 +29,16 @@ TEST(ExperimentSmoke, UnknownExperimentIsRefused) {
   EXPECT_NE(run.output.find("no_such_thing"), std::string::npos) << run.output;
 }
 
+TEST(ExperimentSmoke, BadParameterSettingsAreRefusedNamingThem) {
+  ProcessResult run = run_process(bin_dir() +
+                                  "/vigor_experiment eye_in_hand_repeatability --set no_such=1 2>&1");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("no parameter 'no_such'"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("hand_eye_mm"), std::string::npos) << "lists the known ones";
+  run = run_process(bin_dir() + "/vigor_experiment eye_in_hand_repeatability --set settle_s=nan 2>&1");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("not a finite number"), std::string::npos) << run.output;
+}
+
 }  // namespace
 }  // namespace vigor::experiments

@@ -134,7 +134,8 @@ TEST(Refusals, TrackerLostGivesZeroScrewsAtOnce) {
     cell.pose_publisher().publish(m);
     std::this_thread::sleep_for(40ms);
   };
-  for (int i = 0; i < 10; ++i) publish(pose(0), msg::TRACKING_OK);
+  // pose_servo teaches from the mean of a window of poses and needs >= 10 of them.
+  for (int i = 0; i < 20; ++i) publish(pose(0), msg::TRACKING_OK);
   cell.command(msg::OP_TEACH, "pose_servo");
   ASSERT_TRUE(test::eventually(
       [&] { return cell.servo().find(std::regex("(target taught)"), 1).has_value(); }, 5s))

@@ -56,7 +56,8 @@ TEST(StreamStops, KilledServoStopsTheArmWithinTheDeadlineAndTheDeceleration) {
   std::atomic<uint64_t> seq{0};
   ASSERT_TRUE(test::eventually([&] { return cell.pose_publisher().matched() > 0; }, 10s))
       << cell.logs();
-  for (int i = 0; i < 10; ++i) {
+  // pose_servo teaches from the mean of a window of poses and needs >= 10 of them.
+  for (int i = 0; i < 20; ++i) {
     cell.pose_publisher().publish(tracked(pose(0, 0, 0.35), ++seq, msg::TRACKING_OK));
     std::this_thread::sleep_for(40ms);
   }

@@ -226,6 +226,44 @@ TEST(SceneRenderer, NoiseHasTheRequestedStatistics) {
   EXPECT_EQ(stddev[0], 0);
 }
 
+// A real sensor integrates the light over each pixel, so an edge's rendered position follows the
+// scene at every sub-pixel offset. Sampling the supersampled canvas at pixel centres would move
+// it in steps of a third of a pixel (at supersampling 3): a dead zone in which a tracker's pose
+// can settle anywhere (0.3 mm at the eye-in-hand cell's view).
+TEST(SceneRenderer, EdgesFollowSubPixelMotionWithoutSteps) {
+  PolygonSoup soup;
+  soup.vertices = {{-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}};
+  soup.polygons = {{0, 1, 2, 3}};
+  const Model plate = build_model(soup, {}, "plate");
+  const CameraModel camera = test::default_camera();
+  const auto& k = camera.intrinsics();
+  SceneRenderer renderer(plate, camera, clean_options());
+  constexpr double kDepth = 0.5;
+  double worst = 0;
+  for (int step = 0; step <= 24; ++step) {
+    const double shift_px = step / 24.0;
+    Eigen::Isometry3d camera_from_object = Eigen::Isometry3d::Identity();
+    camera_from_object.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();  // plate faces the camera
+    camera_from_object.translation() = Eigen::Vector3d(shift_px * kDepth / k.fx, 0, kDepth);
+    const cv::Mat image = renderer.render(camera_from_object).image;
+    const double edge_true = k.fx * (camera_from_object.translation().x() - 0.05) / kDepth + k.cx;
+    const double inside = image.at<std::uint8_t>(static_cast<int>(k.cy), static_cast<int>(k.cx));
+    const double outside = image.at<std::uint8_t>(static_cast<int>(k.cy), 5);
+    ASSERT_GT(inside - outside, 50) << "the plate is not in view";
+    // Coverage c of pixel u (spanning u -+ 0.5) by a left edge at e: clamp(u + 0.5 - e, 0, 1),
+    // so over a window [u0, u1] around the edge, e = u1 + 0.5 - sum of coverages.
+    const int u0 = static_cast<int>(edge_true) - 4, u1 = static_cast<int>(edge_true) + 4;
+    double sum = 0;
+    int rows = 0;
+    for (int v = static_cast<int>(k.cy) - 60; v <= static_cast<int>(k.cy) + 60; ++v, ++rows) {
+      for (int u = u0; u <= u1; ++u) sum += (image.at<std::uint8_t>(v, u) - outside) / (inside - outside);
+    }
+    const double edge_rendered = u1 + 0.5 - sum / rows;
+    worst = std::max(worst, std::abs(edge_rendered - edge_true));
+  }
+  EXPECT_LT(worst, 0.03) << "px";
+}
+
 TEST(SceneRenderer, DeterministicGivenASeed) {
   const Model model = load_obj(test::ship_part_path());
   RenderOptions options;

@@ -12,39 +12,117 @@ constexpr int kShift = 8;                    // fillPoly fixed-point bits
 constexpr double kShiftScale = 1 << kShift;
 constexpr int kMaxPinholeScale = 3;          // the pinhole view is at most this many camera sizes
 
-// Fills the pixels whose centres lie inside a convex polygon (a centre on the boundary counts as
-// inside). cv::fillConvexPoly rounds span ends to the nearest pixel, which grows every polygon by
-// about half a canvas pixel and would bias the anti-aliased edges by ~0.17 image pixels.
-void fill_convex_centres(cv::Mat& canvas, const std::vector<cv::Point2d>& points, cv::Vec2b value) {
-  double y_min = 1e300, y_max = -1e300;
-  for (const auto& p : points) {
+// Where canvas pixel (row, col) samples the image: a fixed pseudo-random point of its own cell,
+// offsets in [-0.5, 0.5). Sampling every pixel at its centre would quantise edge positions to
+// whole canvas pixels (a third of an image pixel at supersampling 3): the image would not change
+// while the pose moves by less than that, a dead zone a tracker settles anywhere in (0.3 mm at the
+// eye-in-hand cell's view). Jittered samples make the area average unbiased at every sub-pixel
+// position, as a real sensor's integration is; a fixed pattern keeps frames deterministic and
+// samples common to two polygons that share an edge.
+cv::Point2d sample_offset(int row, int col) {
+  auto x = static_cast<std::uint32_t>(row) * 0x9E3779B1u ^ static_cast<std::uint32_t>(col) * 0x85EBCA77u;
+  x ^= x >> 16;
+  x *= 0x7FEB352Du;
+  x ^= x >> 15;
+  x *= 0x846CA68Bu;
+  x ^= x >> 16;
+  constexpr double kScale = 1.0 / 65536.0;
+  return {(x & 0xFFFFu) * kScale - 0.5, (x >> 16) * kScale - 0.5};
+}
+
+// x of the polygon's left and right boundary at height y (convex polygon); false if the line
+// y misses it.
+bool span_at(const std::vector<cv::Point2d>& points, double y, double& x_left, double& x_right) {
+  x_left = 1e300;
+  x_right = -1e300;
+  const size_t count = points.size();
+  for (size_t i = 0; i < count; ++i) {
+    const cv::Point2d& p = points[i];
+    const cv::Point2d& q = points[(i + 1) % count];
+    if ((p.y > y && q.y > y) || (p.y < y && q.y < y)) continue;
+    if (p.y == q.y) {
+      x_left = std::min({x_left, p.x, q.x});
+      x_right = std::max({x_right, p.x, q.x});
+      continue;
+    }
+    const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+    x_left = std::min(x_left, x);
+    x_right = std::max(x_right, x);
+  }
+  return x_left <= x_right;
+}
+
+// Fills the canvas pixels whose sample point (sample_offset) lies inside a convex polygon (on
+// the boundary counts as inside). Per row, pixels that are inside wherever their sample falls
+// are filled at once; only the few near the boundary are tested.
+void fill_convex_jittered(cv::Mat& canvas, const std::vector<cv::Point2d>& points, cv::Vec2b value) {
+  const size_t count = points.size();
+  double area2 = 0, y_min = 1e300, y_max = -1e300;
+  for (size_t i = 0; i < count; ++i) {
+    const cv::Point2d& p = points[i];
+    const cv::Point2d& q = points[(i + 1) % count];
+    area2 += p.x * q.y - q.x * p.y;
     y_min = std::min(y_min, p.y);
     y_max = std::max(y_max, p.y);
   }
-  const int row_begin = std::max(0, static_cast<int>(std::ceil(y_min)));
-  const int row_end = std::min(canvas.rows - 1, static_cast<int>(std::floor(y_max)));
-  const size_t count = points.size();
-  for (int row = row_begin; row <= row_end; ++row) {
-    const double y = row;
-    double x_left = 1e300, x_right = -1e300;
+  if (area2 == 0) return;  // covers no area, hence no sample
+  const double orientation = area2 > 0 ? 1 : -1;
+  auto inside = [&](double x, double y) {
     for (size_t i = 0; i < count; ++i) {
       const cv::Point2d& p = points[i];
       const cv::Point2d& q = points[(i + 1) % count];
-      if ((p.y > y && q.y > y) || (p.y < y && q.y < y)) continue;
+      if (orientation * ((q.x - p.x) * (y - p.y) - (q.y - p.y) * (x - p.x)) < 0) return false;
+    }
+    return true;
+  };
+  // Bounds as ints, clamped first: a polygon can reach far outside the canvas.
+  auto first = [](double v, int size) { return static_cast<int>(std::ceil(std::clamp(v, -1.0, size + 1.0))); };
+  auto last = [](double v, int size) { return static_cast<int>(std::floor(std::clamp(v, -1.0, size + 1.0))); };
+  const int row_begin = std::max(0, first(y_min - 0.5, canvas.rows));
+  const int row_end = std::min(canvas.rows - 1, last(y_max + 0.5, canvas.rows));
+  for (int row = row_begin; row <= row_end; ++row) {
+    const double top = row - 0.5, bottom = row + 0.5;
+    // Where a sample of this row can be inside: the polygon clipped to the row's strip.
+    double outer_left = 1e300, outer_right = -1e300;
+    for (size_t i = 0; i < count; ++i) {
+      const cv::Point2d& p = points[i];
+      const cv::Point2d& q = points[(i + 1) % count];
+      const double lo = std::max(top, std::min(p.y, q.y)), hi = std::min(bottom, std::max(p.y, q.y));
+      if (lo > hi) continue;
       if (p.y == q.y) {
-        x_left = std::min({x_left, p.x, q.x});
-        x_right = std::max({x_right, p.x, q.x});
+        outer_left = std::min({outer_left, p.x, q.x});
+        outer_right = std::max({outer_right, p.x, q.x});
         continue;
       }
-      const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
-      x_left = std::min(x_left, x);
-      x_right = std::max(x_right, x);
+      for (const double y : {lo, hi}) {
+        const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+        outer_left = std::min(outer_left, x);
+        outer_right = std::max(outer_right, x);
+      }
     }
-    const int col_begin = std::max(0, static_cast<int>(std::ceil(x_left)));
-    const int col_end = std::min(canvas.cols - 1, static_cast<int>(std::floor(x_right)));
-    if (col_end < col_begin) continue;
+    if (outer_left > outer_right) continue;
+    // Where every sample of this row is inside: the left boundary is convex in y, the right
+    // one concave, so their worst values over the strip are at its ends.
+    const int col_begin = std::max(0, first(outer_left - 0.5, canvas.cols));
+    const int col_end = std::min(canvas.cols - 1, last(outer_right + 0.5, canvas.cols));
+    int full_begin = col_end + 1, full_end = col_end;  // none unless the strip is inside
+    double l0, r0, l1, r1;
+    if (y_min <= top && y_max >= bottom && span_at(points, top, l0, r0) && span_at(points, bottom, l1, r1)) {
+      full_begin = std::max(col_begin, first(std::max(l0, l1) + 0.5, canvas.cols));
+      full_end = std::min(col_end, last(std::min(r0, r1) - 0.5, canvas.cols));
+    }
     auto* pixels = canvas.ptr<cv::Vec2b>(row);
-    std::fill(pixels + col_begin, pixels + col_end + 1, value);
+    auto test = [&](int col) {
+      const cv::Point2d o = sample_offset(row, col);
+      if (inside(col + o.x, row + o.y)) pixels[col] = value;
+    };
+    if (full_begin > full_end) {
+      for (int col = col_begin; col <= col_end; ++col) test(col);
+      continue;
+    }
+    for (int col = col_begin; col < full_begin; ++col) test(col);
+    std::fill(pixels + full_begin, pixels + full_end + 1, value);
+    for (int col = full_end + 1; col <= col_end; ++col) test(col);
   }
 }
 
@@ -136,7 +214,7 @@ void ImagePipeline::fill_canvas_polygon(std::vector<cv::Point2d>& points, double
   }
   if (x1 < 0 || y1 < 0 || x0 > canvas_.cols || y0 > canvas_.rows) return;
   const auto value = static_cast<std::uint8_t>(std::lround(std::clamp(grey, 0.0, 255.0)));
-  fill_convex_centres(canvas_, points, cv::Vec2b(value, 255));
+  fill_convex_jittered(canvas_, points, cv::Vec2b(value, 255));
   auto clamp_int = [](double v) { return static_cast<int>(std::clamp(v, -1e6, 1e6)); };
   mark_dirty(cv::Rect(cv::Point(clamp_int(std::floor(x0)) - 1, clamp_int(std::floor(y0)) - 1),
                       cv::Point(clamp_int(std::ceil(x1)) + 2, clamp_int(std::ceil(y1)) + 2)));
