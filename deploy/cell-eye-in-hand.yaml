@@ -6,6 +6,8 @@ name: eye-in-hand
 processes:
   - name: robot_sim
     command: robot_sim
+    # SCHED_FIFO for the whole process: robot_sim has no DDS threads to compete with its cycle
+    realtime_priority: 50
     pass_name: false     # not a DDS component: no --name, no heartbeat
     ready: started
     args: [--set, "link.port=${VIGOR_CONTROLLER_PORT:-30010}"]   # watchdog: 5 missed cycles of 4 ms (the default)
@@ -14,9 +16,8 @@ processes:
     args: [--set, "controller.port=${VIGOR_CONTROLLER_PORT:-30010}",
            # a State 100 ms late means a lost link (default 50 ms; slack for a loaded 2-core PC)
            --set, controller.state_timeout_ms=100,
-           # 250 ms here (default 100): on this shared 2-core simulation host the screw stream
-           # was once seen to pause for 107 ms (cause not found yet, see docs/results.md)
-           --set, screw.deadline_ms=250,
+           # the thread answering the controller's 4 ms cycles runs SCHED_FIFO (default: normal)
+           --set, controller.realtime_priority=50,
            # slow operator moves, so that the tracker follows them
            --set, move.speed_fraction=0.01]
   - name: sim_camera

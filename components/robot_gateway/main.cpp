@@ -102,6 +102,9 @@ class RobotGateway {
   void report_screw_gaps() {
     std::lock_guard lock(gap_mutex_);
     ctx_.health().set_stat("screw_gap_max_ms", static_cast<double>(gap_max_ns_) / 1e6);
+    // When the last screw arrived (this host's monotonic clock, exact in a double for 104 days):
+    // after a deadline stop, the start of the deadline as the gateway saw it.
+    ctx_.health().set_stat("last_screw_rx_ns", static_cast<double>(last_screw_rx_ns_));
     gap_max_ns_ = 0;
   }
 

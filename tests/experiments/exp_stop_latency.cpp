@@ -61,6 +61,7 @@ msg::TrackedPose tracked(double x, uint64_t seq) {
 
 struct Event {
   int64_t last_command_ns = 0;  // the last screw seen before the kill, or the cut
+  int64_t gateway_last_command_ns = 0;  // the last screw the gateway received (0: unknown)
   int64_t event_ns = 0;
   int64_t window_end_ns = 0;  // before the next run re-arms
 };
@@ -74,7 +75,7 @@ double percentile(std::vector<double> v, double p) {
 
 json summarise(const std::string& cause, const std::vector<Event>& events,
                const std::vector<test::CycleRow>& rows, double goal_ms, double decel) {
-  std::vector<double> onset, rest, speed;
+  std::vector<double> onset, gateway_onset, rest, speed;
   std::vector<std::string> not_measured;
   double worst_rest_excess_ms = -1e9;  // rest minus what the deceleration allows, worst run
   for (const auto& e : events) {
@@ -86,6 +87,9 @@ json summarise(const std::string& cause, const std::vector<Event>& events,
       continue;
     }
     onset.push_back((*t.onset_ns - e.last_command_ns) / 1e6);
+    if (e.gateway_last_command_ns > 0) {
+      gateway_onset.push_back((*t.onset_ns - e.gateway_last_command_ns) / 1e6);
+    }
     rest.push_back((*t.rest_ns - *t.onset_ns) / 1e6);
     // From the onset cycle the speed falls by decel * cycle per cycle: speed / decel, rounded
     // up to whole cycles, plus the onset cycle itself.
@@ -105,17 +109,25 @@ json summarise(const std::string& cause, const std::vector<Event>& events,
           {"stop_deceleration_rad_s2", decel},
           {"rest_minus_allowed_max_ms", rest.empty() ? 0 : worst_rest_excess_ms},
           {"speed_rad_s", percentile(speed, 0.5)},
-          {"onset_ms", onset}};
+          {"onset_ms", onset},
+          // From the last screw the gateway itself received (its Health's last_screw_rx_ns):
+          // without the delivery delay to this program or to the gateway.
+          {"gateway_onset_p50_ms", percentile(gateway_onset, 0.5)},
+          {"gateway_onset_max_ms",
+           gateway_onset.empty() ? 0 : *std::max_element(gateway_onset.begin(), gateway_onset.end())},
+          {"gateway_onset_ms", gateway_onset}};
 }
 
 json stop_latency(const ExperimentOptions& options) {
   default_environment();
   const int runs = options.runs > 0 ? options.runs : 10;
+  const int realtime_priority = static_cast<int>(options.parameter("realtime_priority"));
   test::RobotCell cell(
       {{},
        {"screw.deadline_ms=" + std::to_string(kDeadlineMs), "controller.state_timeout_ms=100"},
        "",
-       true});
+       true,
+       realtime_priority});
   // The cell's servo limits (deploy/cell-eye-in-hand.yaml).
   const std::vector<std::string> servo_sets = {"max_linear_m_s=0.05", "max_angular_rad_s=0.15",
                                                "pose_timeout_ms=10000"};
@@ -190,6 +202,13 @@ json stop_latency(const ExperimentOptions& options) {
     }
     std::this_thread::sleep_for(300ms);
     e.window_end_ns = runtime::monotonic_ns();
+    // The gateway reports its last screw's arrival once a second: read it from a Health sent
+    // after the kill (no screw arrives until the next run's servo starts).
+    std::this_thread::sleep_for(1000ms);
+    if (const auto rx = cell.health_stat("robot_gateway", "last_screw_rx_ns");
+        rx && *rx <= static_cast<double>(e.event_ns)) {
+      e.gateway_last_command_ns = static_cast<int64_t>(*rx);
+    }
     killed.push_back(e);
   }
   start_servo("target loaded");
@@ -226,16 +245,20 @@ json stop_latency(const ExperimentOptions& options) {
   poses.stop();
   if (std::getenv("VIGOR_EXPERIMENT_LOGS")) std::fputs(cell.logs().c_str(), stderr);
   const auto rows = cell.stop_and_read_cycles();
-  return json::array(
+  json result = json::array(
       {summarise("servo_killed", killed, rows, kDeadlineMs + kCycleMs, kGatewayStopDecel),
        summarise("link_cut", cut, rows, kWatchdogCycles * kCycleMs + kCycleMs,
                  kWatchdogStopDecel)});
+  for (auto& line : result) line["parameters"] = options.parameters_json();
+  return result;
 }
 
 const Registration registration{
     "stop_latency",
     {"servo killed / controller link cut while the arm moves at the servo's limit (processes)",
-     stop_latency}};
+     stop_latency,
+     {{"realtime_priority",
+       {50, "SCHED_FIFO priority of robot_sim and the gateway's controller link thread (0: normal), as the cell"}}}}};
 
 }  // namespace
 }  // namespace vigor::experiments

@@ -22,7 +22,8 @@ std::string cell_file() {
 
 TEST(CellConfig, ReadsTheCellFilesParameters) {
   const experiments::CellLoopConfig c = experiments::load_cell_config(cell_file());
-  EXPECT_DOUBLE_EQ(c.gateway.deadline_ms, 250);
+  EXPECT_DOUBLE_EQ(c.gateway.deadline_ms, 100);
+  EXPECT_EQ(c.gateway.realtime_priority, 50);
   EXPECT_DOUBLE_EQ(c.gateway.move_speed_fraction, 0.01);
   EXPECT_DOUBLE_EQ(c.camera_rate_hz, 25);
   EXPECT_DOUBLE_EQ(c.camera_latency_ms, 20);

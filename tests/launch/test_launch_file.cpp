@@ -50,9 +50,13 @@ TEST(LaunchFile, ErrorsNameTheFileLineAndKey) {
   EXPECT_EQ(error_of("e1.yaml", "processes:\n  - name: a\n    comand: x\n"),
             dir + "/e1.yaml:3: processes[0].comand: unknown key (known: args, command, "
                   "completes_launch, env, max_restarts, name, pass_name, ready, ready_timeout_s, "
+                  "realtime_priority, "
                   "required, restart, start_delay_s)");
   EXPECT_EQ(error_of("e2.yaml", "processes:\n  - name: a\n    command: x\n    restart: sometimes\n"),
             dir + "/e2.yaml:4: processes[0].restart: expected never, on-failure or always");
+  EXPECT_EQ(error_of("e2b.yaml",
+                     "processes:\n  - name: a\n    command: x\n    realtime_priority: 120\n"),
+            dir + "/e2b.yaml:4: processes[0].realtime_priority: expected a number in [0, 99]");
   EXPECT_EQ(error_of("e3.yaml", "processes:\n  - command: x\n"),
             dir + "/e3.yaml:2: processes[0].name: missing");
   EXPECT_EQ(error_of("e4.yaml", "processes:\n  - {name: a, command: x}\n  - {name: a, command: y}\n"),

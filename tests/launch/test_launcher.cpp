@@ -128,6 +128,23 @@ TEST(Launcher, ProcessThatCompletesTheLaunchGivesItsExitCode) {
   EXPECT_TRUE(run.saw("'job' completed: exit code 0"));
 }
 
+TEST(Launcher, RealtimePriorityRunsTheProcessSchedFifo) {
+  LaunchRun run(
+      "processes:\n  - name: rt\n    command: /bin/sh\n    args: [-c, \"chrt -p $$\"]\n"
+      "    pass_name: false\n    ready: started\n    completes_launch: true\n"
+      "    realtime_priority: 20\n");
+  const auto status = run.process->wait_for(std::chrono::seconds(30));
+  ASSERT_TRUE(status.has_value()) << run.all();
+  EXPECT_TRUE(status->success()) << run.all();
+  if (run.saw("SCHED_FIFO refused")) {
+    // No CAP_SYS_NICE here: the child must say so and still run, with normal scheduling.
+    EXPECT_TRUE(run.saw("SCHED_OTHER")) << run.all();
+  } else {
+    EXPECT_TRUE(run.saw("SCHED_FIFO")) << run.all();
+    EXPECT_TRUE(run.saw("priority: 20")) << run.all();
+  }
+}
+
 TEST(Launcher, MissingProgramFailsAtStart) {
   LaunchRun run("processes:\n  - name: ghost\n    command: no-such-program-xyz\n");
   const auto status = run.process->wait_for(std::chrono::seconds(20));

@@ -1,6 +1,7 @@
 #include "vigor/runtime/process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -58,6 +59,18 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
       dup2(out_pipe[1], STDERR_FILENO);
     }
     if (!spec.working_directory.empty() && chdir(spec.working_directory.c_str()) != 0) _exit(127);
+    if (spec.realtime_priority > 0) {
+      sched_param param{};
+      param.sched_priority = spec.realtime_priority;
+      if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+        // Only async-signal-safe calls between fork and exec: a fixed message.
+        static const char kRefused[] =
+            "warning: SCHED_FIFO refused (needs CAP_SYS_NICE or an rtprio limit): running with "
+            "normal scheduling\n";
+        ssize_t ignored = write(STDERR_FILENO, kRefused, sizeof kRefused - 1);
+        (void)ignored;
+      }
+    }
     execvpe(argv[0], argv.data(), envp.data());
     const int err = errno;
     ssize_t ignored = write(exec_error_pipe[1], &err, sizeof err);

@@ -1,8 +1,10 @@
 #include "vigor/gateway/controller_client.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "vigor/link/connection.hpp"
 
@@ -13,6 +15,22 @@ using Steady = std::chrono::steady_clock;
 
 namespace {
 milliseconds to_ms(double v) { return milliseconds(static_cast<int64_t>(v)); }
+
+// The controller expects an answer every cycle (4 ms) and stops the arm after a few missed ones;
+// on a busy PC a normal thread is now and then delayed by tens of milliseconds.
+void raise_to_realtime(int priority) {
+  if (priority <= 0) return;
+  sched_param param{};
+  param.sched_priority = priority;
+  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+  if (err != 0) {
+    spdlog::warn("robot_gateway: controller link thread stays at normal scheduling: SCHED_FIFO {} "
+                 "refused: {}",
+                 priority, std::strerror(err));
+  } else {
+    spdlog::info("robot_gateway: controller link thread runs SCHED_FIFO {}", priority);
+  }
+}
 }  // namespace
 
 ControllerClient::ControllerClient(GatewayCore& core, const GatewayParameters& params)
@@ -48,6 +66,7 @@ bool ControllerClient::sleep_unless_stopped(Nanoseconds d) {
 }
 
 void ControllerClient::run() {
+  raise_to_realtime(params_.realtime_priority);
   milliseconds backoff = to_ms(params_.backoff_initial_ms);
   const std::string where = params_.controller_host + ":" + std::to_string(params_.controller_port);
   while (!stop_) {

@@ -17,6 +17,10 @@ void GatewayParameters::declare(runtime::Parameters& p) {
   p.declare("controller.state_timeout_ms", state_timeout_ms, 50.0,
             "no State for this long: the link is lost (closed, then reconnected), ms",
             Range{5, 10000});
+  p.declare("controller.realtime_priority", realtime_priority, 0,
+            "SCHED_FIFO priority of the thread that answers the controller's cycles (0: normal "
+            "scheduling); only that thread, so DDS's threads never compete with it",
+            Range{0, 99});
   p.declare("screw.frame_id", screw_frame, "camera",
             "the only frame id a VelocityScrew may carry (the camera's body twist)");
   p.declare("screw.deadline_ms", deadline_ms, 100.0,

@@ -108,7 +108,8 @@ ProcessEntry parse_process(const Ctx& c, const YAML::Node& n, size_t index) {
   if (!n.IsMap()) fail(c, n, ctx, "expected a map");
   check_keys(c, n,
              {"name", "command", "args", "env", "required", "completes_launch", "pass_name",
-              "restart", "max_restarts", "ready", "ready_timeout_s", "start_delay_s"},
+              "restart", "max_restarts", "ready", "ready_timeout_s", "start_delay_s",
+              "realtime_priority"},
              ctx);
   ProcessEntry p;
   p.line = n.Mark().line + 1;
@@ -138,6 +139,9 @@ ProcessEntry parse_process(const Ctx& c, const YAML::Node& n, size_t index) {
     } else {
       fail(c, v, ctx + "restart", "expected never, on-failure or always");
     }
+  }
+  if (const auto v = n["realtime_priority"]) {
+    p.realtime_priority = static_cast<int>(number(c, v, ctx + "realtime_priority", 0, 99));
   }
   if (const auto v = n["max_restarts"]) p.max_restarts = static_cast<int>(number(c, v, ctx + "max_restarts", 0, 1000));
   if (const auto v = n["ready"]) {

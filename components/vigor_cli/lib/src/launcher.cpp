@@ -96,6 +96,7 @@ class Launch {
       spec.argv.push_back(e.name);
     }
     spec.env = file_.env;
+    spec.realtime_priority = e.realtime_priority;
     for (const auto& [k, v] : e.env) spec.env[k] = v;
     spec.env["VIGOR_DOMAIN_ID"] = std::to_string(domain_);
     if (!options_.dds_profiles.empty()) spec.env["VIGOR_DDS_PROFILES"] = options_.dds_profiles;

@@ -21,6 +21,11 @@ struct ProcessSpec {
   // the child inherits our stdout/stderr.
   std::function<void(const std::string& line)> on_line;
   std::string working_directory;
+  // > 0: the child runs SCHED_FIFO at this priority (1-99), and every thread it creates inherits
+  // it (Fast DDS's threads included). A control loop on a busy host is otherwise delayed by
+  // tens of milliseconds now and then. If the system refuses (no CAP_SYS_NICE, or an RT limit),
+  // the child says so on its stderr and runs with normal scheduling.
+  int realtime_priority = 0;
 };
 
 struct ExitStatus {

@@ -38,14 +38,16 @@ using runtime::QosKind;
 // A process whose output is kept (shown when a test fails) and searched.
 class Logged {
  public:
-  Logged(const std::string& label, std::vector<std::string> argv) : label_(label) {
-    process_ = std::make_unique<ChildProcess>(ProcessSpec{std::move(argv),
-                                                          {},
-                                                          [this](const std::string& line) {
-                                                            std::lock_guard lock(mutex_);
-                                                            text_ += line + "\n";
-                                                          },
-                                                          {}});
+  Logged(const std::string& label, std::vector<std::string> argv, int realtime_priority = 0)
+      : label_(label) {
+    ProcessSpec spec;
+    spec.argv = std::move(argv);
+    spec.on_line = [this](const std::string& line) {
+      std::lock_guard lock(mutex_);
+      text_ += line + "\n";
+    };
+    spec.realtime_priority = realtime_priority;
+    process_ = std::make_unique<ChildProcess>(std::move(spec));
   }
   std::string text() const {
     std::lock_guard lock(mutex_);
@@ -93,6 +95,9 @@ struct CellOptions {
   std::vector<std::string> gateway_sets;  // robot_gateway --set overrides
   std::string initial_joints;             // robot_sim --initial-joints, empty: ready pose
   bool relay = false;                     // a TcpRelay between gateway and controller
+  // As deploy/cell-eye-in-hand.yaml: robot_sim runs SCHED_FIFO at this priority, and so does
+  // the gateway's controller link thread (0: normal scheduling).
+  int realtime_priority = 50;
 };
 
 class RobotCell {
@@ -136,7 +141,7 @@ class RobotCell {
                                     "log.csv=" + cycle_log_path()};
     for (const auto& s : o.sim_sets) sim.insert(sim.end(), {"--set", s});
     if (!o.initial_joints.empty()) sim.insert(sim.end(), {"--initial-joints", o.initial_joints});
-    sim_ = std::make_unique<Logged>("robot_sim", sim);
+    sim_ = std::make_unique<Logged>("robot_sim", sim, o.realtime_priority);
     const std::regex listening("listening on 127\\.0\\.0\\.1:([0-9]+)");
     if (!eventually([&] { return sim_->find(listening).has_value(); }, 10s)) {
       throw std::runtime_error("robot_sim did not start\n" + sim_->text());
@@ -157,6 +162,7 @@ class RobotCell {
                                    "--set",
                                    "controller.backoff_max_ms=200"};
     for (const auto& s : o.gateway_sets) gw.insert(gw.end(), {"--set", s});
+    gw.insert(gw.end(), {"--set", "controller.realtime_priority=" + std::to_string(o.realtime_priority)});
     gateway_ = std::make_unique<Logged>("robot_gateway", gw);
     if (!eventually(
             [&] {

@@ -18,6 +18,7 @@ struct GatewayParameters {
   double backoff_initial_ms = 0;
   double backoff_max_ms = 0;
   double state_timeout_ms = 0;  // no State for this long: the link is treated as lost
+  int realtime_priority = 0;    // SCHED_FIFO of the controller link's thread (0: normal)
   // Screw input
   std::string screw_frame;                             // the only frame id accepted ("camera")
   double deadline_ms = 0;                              // hold the last screw this long, then stop

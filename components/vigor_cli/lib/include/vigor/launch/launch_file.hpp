@@ -27,6 +27,7 @@ struct ProcessEntry {
   Readiness ready = Readiness::kHeartbeat;
   double ready_timeout_s = 20;
   double start_delay_s = 0;     // wait this long before starting it
+  int realtime_priority = 0;    // > 0: SCHED_FIFO at this priority (runtime::ProcessSpec)
   int line = 0;                 // where it was declared, for messages
 };
 
