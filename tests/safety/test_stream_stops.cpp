@@ -26,6 +26,10 @@ constexpr double kDeadlineMs = 100.0;
 // Scheduling slack on a loaded 2-core host: DDS delivery of the last screw, the gateway's
 // thread wake-up, one late controller cycle.
 constexpr double kSlackMs = 30.0;
+// From the last screw the gateway itself received, only its own reaction remains: robot_sim and
+// the gateway's link thread run SCHED_FIFO (stop_latency: at most 103.8 ms over 52 runs under
+// load, against 100 + 4).
+constexpr double kGatewaySlackMs = 6.0;
 
 Eigen::Isometry3d pose(double x, double y, double z) {
   Eigen::Isometry3d e = Eigen::Isometry3d::Identity();
@@ -75,8 +79,10 @@ TEST(StreamStops, KilledServoStopsTheArmWithinTheDeadlineAndTheDeceleration) {
   // The pose stream goes on: only the servo's death may stop the arm.
   ASSERT_TRUE(test::eventually([&] { return cell.mode() == msg::ROBOT_FAULT; }, 3s)) << cell.logs();
   EXPECT_NE(cell.stop_reason().find("command deadline"), std::string::npos) << cell.stop_reason();
-  std::this_thread::sleep_for(1000ms);
+  std::this_thread::sleep_for(1100ms);  // a Health after the kill carries the last screw's time
   poses.stop();
+  const auto gateway_rx_ns = cell.health_stat("robot_gateway", "last_screw_rx_ns");
+  ASSERT_TRUE(gateway_rx_ns) << "the gateway's Health has no last_screw_rx_ns";
   // The last screw left the servo at kill_ns at the latest; screws it sent are also seen here.
   const auto screws = cell.screws();
   ASSERT_FALSE(screws.empty());
@@ -91,6 +97,9 @@ TEST(StreamStops, KilledServoStopsTheArmWithinTheDeadlineAndTheDeceleration) {
   ASSERT_TRUE(timing.rest_ns) << "the arm never came to rest";
   const double onset_ms = (*timing.onset_ns - std::min(kill_ns, last_screw_ns)) / 1e6;
   EXPECT_LE(onset_ms, kDeadlineMs + kCycleMs + kSlackMs);
+  ASSERT_LE(*gateway_rx_ns, static_cast<double>(kill_ns)) << "a screw arrived after the kill";
+  const double gateway_onset_ms = (*timing.onset_ns - *gateway_rx_ns) / 1e6;
+  EXPECT_LE(gateway_onset_ms, kDeadlineMs + kCycleMs + kGatewaySlackMs);
   // Not before the deadline either: a stop long before it would mean another link stopped it.
   EXPECT_GE((*timing.onset_ns - kill_ns) / 1e6, kDeadlineMs - 50.0);
   // Rest within the gateway's stop deceleration (6 rad/s^2 on the main axes, the slowest of
@@ -101,8 +110,10 @@ TEST(StreamStops, KilledServoStopsTheArmWithinTheDeadlineAndTheDeceleration) {
   for (const auto& r : rows) {
     ASSERT_EQ(r.faults & 1u, 0u) << "watchdog fired at cycle " << r.index;
   }
-  std::printf("{\"onset_ms\": %.1f, \"rest_ms\": %.1f, \"speed_rad_s\": %.3f}\n", onset_ms,
-              (*timing.rest_ns - *timing.onset_ns) / 1e6, timing.speed_before);
+  std::printf(
+      "{\"onset_ms\": %.1f, \"gateway_onset_ms\": %.1f, \"rest_ms\": %.1f, \"speed_rad_s\": "
+      "%.3f}\n",
+      onset_ms, gateway_onset_ms, (*timing.rest_ns - *timing.onset_ns) / 1e6, timing.speed_before);
 }
 
 TEST(StreamStops, SilentLinkCutStopsTheControllerByItselfAndNeedsAReArm) {
