@@ -1,5 +1,6 @@
 // `vigor_experiment NAME --json`: runs one registered experiment and prints one JSON object per
 // result line (the system figures of docs/results.md).
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -36,6 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--set", settings, "name=value: change one of the experiment's parameters");
   app.add_option("--log-level", log_level, "spdlog level")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  // Logs go to stderr: stdout carries the result lines only, for scripts.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("vigor_experiment"));
   spdlog::set_level(spdlog::level::from_str(log_level));
   try {
     options.parameters = registry().at(name).parameters;
