@@ -204,7 +204,12 @@ PlayReport play(const PlayOptions& options, const std::function<bool()>& stop) {
     for (const auto& [id, w] : writers) {
       if (!options.lockstep || image_seq.contains(id)) all = all && w->matched() > 0;
     }
-    if (all) break;
+    if (all) {
+      // The writer sees the match before the reader has matched back; a best-effort image sent
+      // in between is lost, and in lockstep that is a missed answer (seen under load).
+      if (options.lockstep) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
