@@ -3,9 +3,13 @@
 // GatewayCore's (lib/); this file only wires it to topics.
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+#include <thread>
+
 #include "vigor/gateway/controller_client.hpp"
 #include "vigor/gateway/gateway_core.hpp"
 #include "vigor/runtime/component.hpp"
+#include "vigor/runtime/latest_value.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
@@ -66,14 +70,26 @@ class RobotGateway {
         command_sub_(
             ctx.participant(), config.command_topic, runtime::QosKind::kEvent,
             [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); }) {
-    client_.set_cycle_observer(
-        [this](const GatewayJointState& j, const GatewayStatus& s) { on_cycle(j, s); });
+    // The controller-link thread (real-time) only posts; this thread does the DDS writes.
+    client_.set_cycle_observer([this](const GatewayJointState& j, const GatewayStatus& s) {
+      cycles_.post({j, s});
+    });
+    cycle_publisher_ = std::thread([this] {
+      while (!stopping_) {
+        if (const auto c = cycles_.take(std::chrono::milliseconds(100))) on_cycle(c->joints, c->status);
+      }
+    });
     client_.start();
     ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.status_rate_hz)),
               [this] { publish_status(core_.status()); });
     ctx.every(std::chrono::seconds(1), [this] { report_screw_gaps(); });
   }
-  ~RobotGateway() { client_.stop(); }
+  ~RobotGateway() {
+    client_.stop();
+    stopping_ = true;
+    cycles_.close();
+    if (cycle_publisher_.joinable()) cycle_publisher_.join();
+  }
 
  private:
   void on_screw(const msg::VelocityScrew& m) {
@@ -229,6 +245,13 @@ class RobotGateway {
   ControllerClient client_;
   runtime::Publisher<msg::JointState> joint_pub_;
   runtime::Publisher<msg::RobotStatus> status_pub_;
+  struct Cycle {
+    GatewayJointState joints;
+    GatewayStatus status;
+  };
+  runtime::LatestValue<Cycle> cycles_;
+  std::atomic<bool> stopping_{false};
+  std::thread cycle_publisher_;
   std::mutex status_mutex_;
   std::mutex gap_mutex_;
   int64_t last_screw_rx_ns_ = 0, gap_max_ns_ = 0;
