@@ -20,6 +20,7 @@
 #include "vigor/reflect/schema.hpp"
 #include "vigor/runtime/msg_types.hpp"
 #include "vigor/runtime/process.hpp"
+#include "vigor/test/output_lines.hpp"
 #include "vigor/test/test_env.hpp"
 
 namespace vigor::recorder::test {
@@ -32,25 +33,7 @@ using runtime::ProcessSpec;
 
 inline constexpr std::uint64_t kSecond = 1'000'000'000ull;
 
-// Every line a child process writes (stdout and stderr arrive merged), for the assertions and
-// for the failure messages.
-struct Lines {
-  std::mutex mutex;
-  std::vector<std::string> lines;
-  std::function<void(const std::string&)> sink() {
-    return [this](const std::string& line) {
-      std::lock_guard lock(mutex);
-      lines.push_back(line);
-    };
-  }
-  std::string dump() {
-    std::lock_guard lock(mutex);
-    std::string all;
-    for (const auto& l : lines) all += l + "\n";
-    return all;
-  }
-  bool contains(const std::string& text) { return dump().find(text) != std::string::npos; }
-};
+using Lines = ::vigor::test::OutputLines;
 
 // This test's DDS domain as a command-line argument.
 inline std::string domain() { return std::to_string(::vigor::test::domain_id()); }

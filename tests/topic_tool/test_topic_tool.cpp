@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "vigor/runtime/process.hpp"
+#include "vigor/test/output_lines.hpp"
 #include "vigor/test/test_env.hpp"
 
 using vigor::runtime::ChildProcess;
@@ -16,27 +17,7 @@ using Json = nlohmann::json;
 
 namespace {
 
-// Every line a child writes (stdout and stderr arrive merged).
-struct Lines {
-  std::mutex mutex;
-  std::vector<std::string> lines;
-
-  std::function<void(const std::string&)> sink() {
-    return [this](const std::string& line) {
-      std::lock_guard lock(mutex);
-      lines.push_back(line);
-    };
-  }
-  std::vector<std::string> get() {
-    std::lock_guard lock(mutex);
-    return lines;
-  }
-  std::string dump() {
-    std::string all;
-    for (const auto& l : get()) all += l + "\n";
-    return all;
-  }
-};
+using Lines = vigor::test::OutputLines;
 
 std::string domain() { return std::to_string(vigor::test::domain_id()); }
 

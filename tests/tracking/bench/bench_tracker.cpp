@@ -12,26 +12,17 @@
 #include <vigor/tracking/bsp_visibility.hpp>
 #include <vigor/tracking/edge_tracker.hpp>
 
+#include "../scene_views.hpp"
+
 namespace {
 
 using namespace vigor;
 
-Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d object_from_camera = Eigen::Isometry3d::Identity();
-  object_from_camera.linear() << x, y, z;
-  object_from_camera.translation() = eye;
-  return object_from_camera.inverse();
-}
+using tracking::testing::look_at;
 
 struct Fixture {
   Fixture()
-      : model(scene::load_obj(std::string(std::getenv("VIGOR_SOURCE_DIR")
-                                              ? std::getenv("VIGOR_SOURCE_DIR")
-                                              : "/work/main") +
-                              "/deploy/models/ship_part.obj")),
+      : model(scene::load_obj(tracking::testing::ship_part_path())),
         camera(geometry::CameraIntrinsics{}),
         truth(look_at({0.17, -0.24, 0.27}, {0.0, 0.0, 0.01})),
         visibility(std::make_shared<tracking::BspVisibility>(model)) {
