@@ -14,7 +14,8 @@ processes:
     realtime_priority: 50
     pass_name: false     # not a DDS component: no --name, no heartbeat
     ready: started
-    args: [--set, "link.port=${VIGOR_CONTROLLER_PORT:-30010}"]
+    args: [--config, "${LAUNCH_DIR}/config/eye-in-hand-cell.yaml",   # the world it simulates
+           --set, "link.port=${VIGOR_CONTROLLER_PORT:-30010}"]
   - name: robot_gateway
     command: robot_gateway
     args: [--set, "controller.port=${VIGOR_CONTROLLER_PORT:-30010}",
@@ -27,6 +28,7 @@ processes:
     command: vigor-gige-sim
     # heartbeat: with --cell it publishes its health (WARNING until the first joint state)
     args: [--cell, -i, 127.0.0.1, -s, VIGOR-EYE, --frame-rate, "25",
+           --config, "${LAUNCH_DIR}/config/eye-in-hand-cell.yaml",   # the same world
            --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
            --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml"]
   - name: camera_gige

@@ -10,7 +10,8 @@ processes:
     realtime_priority: 50
     pass_name: false     # not a DDS component: no --name, no heartbeat
     ready: started
-    args: [--set, "link.port=${VIGOR_CONTROLLER_PORT:-30010}"]   # watchdog: 5 missed cycles of 4 ms (the default)
+    args: [--config, "${LAUNCH_DIR}/config/eye-in-hand-cell.yaml",   # the world it simulates
+           --set, "link.port=${VIGOR_CONTROLLER_PORT:-30010}"]   # watchdog: 5 missed cycles of 4 ms (the default)
   - name: robot_gateway
     command: robot_gateway
     args: [--set, "controller.port=${VIGOR_CONTROLLER_PORT:-30010}",
@@ -22,7 +23,8 @@ processes:
            --set, move.speed_fraction=0.01]
   - name: sim_camera
     command: sim_camera
-    args: [--set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
+    args: [--config, "${LAUNCH_DIR}/config/eye-in-hand-cell.yaml",   # the same world
+           --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
            --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
            --set, camera_id=eye, --set, rate_hz=25, --set, latency_ms=20]
   - name: edge_tracker

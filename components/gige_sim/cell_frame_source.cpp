@@ -65,7 +65,7 @@ void CellFrameSource::fill(std::uint8_t* data, int width, int height, std::size_
   }
   const auto start = Clock::now();
   const cv::Mat image =
-      view_.render(joints->q, joints->turntable_angle.value_or(config_.view.turntable_angle));
+      view_.render(joints->q, joints->turntable_angle.value_or(config_.view.cell.turntable_angle));
   // A client reading a smaller region gets its top-left part (the sensor is the image's size).
   const int rows = std::min(height, image.rows);
   const auto cols = static_cast<size_t>(std::min(width, image.cols));

@@ -3,10 +3,9 @@ vigor_add_library(vigor_robot_sim
   SOURCES
     src/sim_parameters.cpp
     src/arm_simulator.cpp
-    src/cell.cpp
     src/controller_server.cpp
-  PUBLIC_DEPS vigor_kinematics vigor_controller_link vigor_parameters Eigen3::Eigen
-  DEPS vigor_geometry spdlog::spdlog)
+  PUBLIC_DEPS vigor_cell vigor_kinematics vigor_controller_link vigor_parameters Eigen3::Eigen
+  DEPS spdlog::spdlog)
 
 vigor_add_executable(robot_sim SOURCES main.cpp
   DEPS vigor_robot_sim vigor_parameters CLI11::CLI11 spdlog::spdlog)

@@ -163,7 +163,7 @@ class SimCamera {
     // Stamp first: publishing at exposed + latency is then never less than latency after it.
     e.stamp_ns = runtime::now_ns();
     const auto exposed = Clock::now();
-    e.image = view_.render(joints->q, joints->turntable_angle.value_or(config_.view.turntable_angle));
+    e.image = view_.render(joints->q, joints->turntable_angle.value_or(config_.view.cell.turntable_angle));
     const double render_ms = std::chrono::duration<double, std::milli>(Clock::now() - exposed).count();
     {
       std::lock_guard lock(stats_mutex_);

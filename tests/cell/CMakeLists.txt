@@ -12,3 +12,7 @@ vigor_add_gtest(test_cell_loop_agreement SOURCES test_cell_loop_agreement.cpp
   LABELS integration TIMEOUT 400 RUN_SERIAL)
 add_dependencies(test_cell_loop_agreement vigor robot_sim robot_gateway sim_camera edge_tracker
   pose_servo eye_in_hand_demo)
+
+# The cell's world model (common/cell).
+vigor_add_gtest(test_cell_model SOURCES test_cell_model.cpp
+  DEPS vigor_cell vigor_geometry vigor_parameters vigor_test_support LABELS unit)

@@ -35,7 +35,7 @@ experiments::CellLoopConfig cell_config() {
 
 // The servo's convergence band as a flange error: translation t + r * |camera <- flange|.
 double band_mm(const experiments::CellLoopConfig& c) {
-  const double lever = c.sim.camera_from_flange().translation().norm();
+  const double lever = c.cell.model().camera_from_flange.translation().norm();
   return (c.gains.converged_translation_m + c.gains.converged_rotation_rad * lever) * 1e3;
 }
 double band_deg(const experiments::CellLoopConfig& c) {

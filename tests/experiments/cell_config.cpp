@@ -16,33 +16,44 @@ namespace {
 
 using runtime::ConfigError;
 
-// The `--set key=value` arguments of one process of the launch file.
-std::vector<std::string> overrides_of(const launch::LaunchFile& file, const std::string& name) {
+// The parameter arguments of one process of the launch file: `--config FILE` (a YAML file, e.g.
+// the cell's world file) and `--set key=value`, in their order.
+struct ParameterArgument {
+  bool is_file = false;
+  std::string value;
+};
+std::vector<ParameterArgument> parameter_arguments_of(const launch::LaunchFile& file,
+                                                      const std::string& name) {
   for (const auto& p : file.processes) {
     if (p.name != name) continue;
-    std::vector<std::string> sets;
+    std::vector<ParameterArgument> args;
     for (size_t i = 0; i < p.args.size(); ++i) {
-      if (p.args[i] != "--set" || i + 1 == p.args.size()) {
+      const bool is_file = p.args[i] == "--config";
+      if ((!is_file && p.args[i] != "--set") || i + 1 == p.args.size()) {
         throw ConfigError(file.path + ":" + std::to_string(p.line) + ": " + name + ": argument '" +
                           p.args[i] +
-                          "' is not a --set key=value (the in-process cell takes "
-                          "parameters only)");
+                          "' is neither --set key=value nor --config FILE (the in-process cell "
+                          "takes parameters only)");
       }
-      sets.push_back(p.args[++i]);
+      args.push_back({is_file, p.args[++i]});
     }
-    return sets;
+    return args;
   }
   throw ConfigError(file.path + ": no process named '" + name + "'");
 }
 
-// Applies `sets` to `params`, skipping keys that only wire the process to DDS topics.
-void apply(runtime::Parameters& params, const std::vector<std::string>& sets,
+// Applies `args` to `params`, skipping `--set` keys that only wire the process to DDS topics.
+void apply(runtime::Parameters& params, const std::vector<ParameterArgument>& args,
            const std::set<std::string>& topic_only_keys, const std::string& where) {
-  for (const auto& s : sets) {
-    const std::string key = s.substr(0, s.find('='));
-    if (topic_only_keys.count(key) || key.rfind("topics.", 0) == 0) continue;
+  for (const auto& a : args) {
     try {
-      params.set_override(s);
+      if (a.is_file) {
+        params.load_file(a.value);
+        continue;
+      }
+      const std::string key = a.value.substr(0, a.value.find('='));
+      if (topic_only_keys.count(key) || key.rfind("topics.", 0) == 0) continue;
+      params.set_override(a.value);
     } catch (const ConfigError& e) {
       throw ConfigError(where + ": " + e.what());
     }
@@ -82,13 +93,14 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
   {
     runtime::Parameters p("robot_sim");
     c.sim.declare(p);
-    apply(p, overrides_of(file, "robot_sim"), {}, where("robot_sim"));
+    apply(p, parameter_arguments_of(file, "robot_sim"), {}, where("robot_sim"));
     c.sim.validate();
   }
   {
     runtime::Parameters p("robot_gateway");
     c.gateway.declare(p);
-    apply(p, overrides_of(file, "robot_gateway"), {"status_rate_hz"}, where("robot_gateway"));
+    apply(p, parameter_arguments_of(file, "robot_gateway"), {"status_rate_hz"},
+          where("robot_gateway"));
     c.gateway.validate();
   }
   {
@@ -96,9 +108,14 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
     c.view.declare(p);
     p.declare("rate_hz", c.camera_rate_hz, 25.0, "frame rate", {1.0, 100.0});
     p.declare("latency_ms", c.camera_latency_ms, 0.0, "exposure-to-publish latency", {0.0, 1000.0});
-    apply(p, overrides_of(file, "sim_camera"), {"camera_id", "frame_id", "joint_state_timeout_ms"},
-          where("sim_camera"));
+    apply(p, parameter_arguments_of(file, "sim_camera"),
+          {"camera_id", "frame_id", "joint_state_timeout_ms"}, where("sim_camera"));
   }
+  if (const auto key = cell::first_difference(c.sim.cell, c.view.cell); !key.empty()) {
+    throw ConfigError(file.path + ": robot_sim and sim_camera simulate different cells: " + key +
+                      " differs (give both the same world file)");
+  }
+  c.cell = c.view.cell;
   {
     runtime::Parameters p("edge_tracker");
     std::string camera_info_file;
@@ -107,7 +124,7 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
     p.declare("camera_info_file", camera_info_file, "", "camera_info YAML");
     p.declare("initial_pose", initial_pose, {}, "start pose tx ty tz rx ry rz");
     tracking::declare_tracker_parameters(p, c.tracker);
-    apply(p, overrides_of(file, "edge_tracker"),
+    apply(p, parameter_arguments_of(file, "edge_tracker"),
           {"camera_id", "image_source", "pose_topic", "command_topic"}, where("edge_tracker"));
     if (c.tracker_model_file.empty())
       throw ConfigError(where("edge_tracker") + ": model_file: required");
@@ -127,7 +144,7 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
   {
     runtime::Parameters p("pose_servo");
     declare_servo_gains(p, c.gains);
-    apply(p, overrides_of(file, "pose_servo"),
+    apply(p, parameter_arguments_of(file, "pose_servo"),
           {"pose_topic", "screw_topic", "command_topic", "target_file", "model_file",
            "camera_info_file", "camera_from_flange", "pose_timeout_ms", "screw_deadline_ms",
            "idle_rate_hz"},

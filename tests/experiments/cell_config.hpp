@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "vigor/cell/cell_model_parameters.hpp"
 #include "vigor/gateway/gateway_parameters.hpp"
 #include "vigor/geometry/camera_model.hpp"
 #include "vigor/robot_sim/sim_parameters.hpp"
@@ -19,9 +20,14 @@
 namespace vigor::experiments {
 
 struct CellLoopConfig {
-  robot_sim::SimParameters sim;        // the controller: arm, cycle, noise, mount, turntable
+  // The TRUE cell (common/cell), the one object the loop renders, moves and judges against:
+  // robot_sim's and sim_camera's cell.* parameters, which the launch file must give alike (an
+  // error names the first key where they differ). The `cell` members of `sim` and `view` are
+  // not read by the loop.
+  cell::CellModelParameters cell;
+  robot_sim::SimParameters sim;        // the controller: arm, cycle, noise
   gateway::GatewayParameters gateway;  // its camera_from_flange is the calibration (may be off)
-  sim::CellViewConfig view;            // the TRUE geometry the camera renders
+  sim::CellViewConfig view;            // the camera's model, intrinsics and rendering
   double camera_rate_hz = 25;          // sim_camera rate_hz
   double camera_latency_ms = 0;        // sim_camera latency_ms: exposure to publication
   tracking::EdgeTrackerConfig tracker;

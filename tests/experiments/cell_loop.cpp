@@ -31,16 +31,23 @@ tracking::EdgeTracker make_tracker(const CellLoopConfig& c) {
       geometry::CameraModel(c.tracker_intrinsics), c.tracker);
 }
 
+// The camera renders the loop's one cell model.
+sim::EyeInHandView view_of(const CellLoopConfig& c) {
+  sim::CellViewConfig view = c.view;
+  view.cell = c.cell;
+  return sim::EyeInHandView::from_config(view);
+}
+
 }  // namespace
 
 CellLoop::CellLoop(const CellLoopConfig& config)
     : config_(config),
       arm_(kinematics::rx90_model()),
-      cell_(config.sim.cell()),
+      cell_(config.cell.model()),
       arm_sim_(config.sim.simulator(), config.sim.initial_q()),
-      turntable_(config.sim.turntable_angle, config.sim.turntable_speed),
+      turntable_(cell_.turntable),
       gateway_(config.gateway, clock_),
-      view_(sim::EyeInHandView::from_config(config.view)),
+      view_(view_of(config)),
       tracker_(make_tracker(config)),
       cycle_ns_(to_ns(config.sim.cycle_ms)),
       frame_ns_(static_cast<int64_t>(std::llround(1e9 / config.camera_rate_hz))),
@@ -60,7 +67,7 @@ Eigen::Isometry3d CellLoop::base_from_flange() const {
 }
 
 Eigen::Isometry3d CellLoop::base_from_camera() const {
-  return robot_sim::base_from_camera(arm_, arm_sim_.position(), cell_);
+  return cell_.base_from_camera(arm_, arm_sim_.position());
 }
 
 bool CellLoop::teach() {

@@ -26,7 +26,8 @@
 #include "vigor/gateway/clock.hpp"
 #include "vigor/gateway/gateway_core.hpp"
 #include "vigor/robot_sim/arm_simulator.hpp"
-#include "vigor/robot_sim/cell.hpp"
+#include "vigor/cell/cell_model.hpp"
+#include "vigor/cell/turntable_drive.hpp"
 #include "vigor/servo/pose_servo_law.hpp"
 #include "vigor/servo/teach_window.hpp"
 #include "vigor/sim/eye_in_hand_view.hpp"
@@ -87,9 +88,9 @@ class CellLoop {
 
   CellLoopConfig config_;
   kinematics::ArmModel arm_;
-  robot_sim::CellGeometry cell_;
+  cell::CellModel cell_;
   robot_sim::ArmSimulator arm_sim_;
-  robot_sim::Turntable turntable_;
+  cell::TurntableDrive turntable_;
   gateway::FakeClock clock_;
   gateway::GatewayCore gateway_;
   sim::EyeInHandView view_;

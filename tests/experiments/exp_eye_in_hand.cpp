@@ -74,7 +74,7 @@ CellLoopConfig cell_with_errors(const InjectedErrors& e, unsigned seed, int supe
   CellLoopConfig c =
       experiments::load_cell_config(experiments::source_path("deploy/cell-eye-in-hand.yaml"));
   // The gateway's hand-eye calibration: 5 mm along a generic direction, 2 deg about another.
-  const Eigen::Isometry3d truth = c.sim.camera_from_flange();
+  const Eigen::Isometry3d truth = c.cell.model().camera_from_flange;
   const Eigen::Vector3d t =
       truth.translation() + e.hand_eye_mm * 1e-3 * Eigen::Vector3d(1, -1, 1).normalized();
   const Eigen::Matrix3d R =
@@ -256,11 +256,11 @@ double distance_to_circle(const experiments::CircleFit& fit, const Eigen::Vector
   return std::hypot(h, (d - h * fit.normal).norm() - fit.radius);
 }
 
-json circle_json(const experiments::CircleFit& fit, const robot_sim::CellGeometry& cell,
+json circle_json(const experiments::CircleFit& fit, const cell::CellModel& cell,
                  const Eigen::Vector3d& taught) {
   // Against the true turntable axis (z of base_from_turntable through its origin).
-  const Eigen::Vector3d axis = cell.base_from_turntable.linear().col(2);
-  const Eigen::Vector3d origin = cell.base_from_turntable.translation();
+  const Eigen::Vector3d axis = cell.turntable.base_from_turntable.linear().col(2);
+  const Eigen::Vector3d origin = cell.turntable.base_from_turntable.translation();
   const Eigen::Vector3d d = fit.centre - origin;
   const double axis_angle = std::acos(std::min(1.0, std::abs(fit.normal.dot(axis))));
   const Eigen::Vector3d t = taught - origin;
@@ -282,12 +282,10 @@ json eye_in_hand_turntable(const ExperimentOptions& options) {
   const InjectedErrors errors(options);
   CellLoopConfig config =
       cell_with_errors(errors, options.seed, static_cast<int>(options.parameter("supersampling")));
-  config.sim.turntable_enabled = true;
-  config.sim.turntable_speed = kTableSpeedDegS * kDeg;
-  config.view.turntable_enabled = true;
+  config.cell.turntable_present = true;
+  config.cell.turntable_speed = kTableSpeedDegS * kDeg;
   CellLoop cell(config);
-  const robot_sim::CellGeometry true_cell{config.sim.camera_from_flange(), true,
-                                          config.sim.base_from_turntable()};
+  const cell::CellModel true_cell = config.cell.model();
 
   // The target is taught once, on the part; after each step the robot must follow the part.
   experiments::settle_and_teach(cell, options.parameter("settle_s"));
@@ -315,9 +313,9 @@ json eye_in_hand_turntable(const ExperimentOptions& options) {
       const int lost_before = cell.lost_frames();
       const experiments::HomingResult h = experiments::home(cell, homing);
       // Where the flange should be: the taught pose carried round the axis with the part.
-      const Eigen::Isometry3d turn = true_cell.base_from_turntable *
+      const Eigen::Isometry3d turn = true_cell.turntable.base_from_turntable *
                                      Eigen::AngleAxisd(angle - angle0, Eigen::Vector3d::UnitZ()) *
-                                     true_cell.base_from_turntable.inverse();
+                                     true_cell.turntable.base_from_turntable.inverse();
       const auto off_ideal = experiments::pose_offset(h.base_from_flange, turn * taught_flange);
       entry.update({{"converged", h.converged},
                     {"seconds", h.seconds},

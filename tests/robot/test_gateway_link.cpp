@@ -264,7 +264,7 @@ TEST(GatewayLink, SilentLinkCutStopsBothEndsAndNeedsAReArm) {
 
 TEST(GatewayLink, TurntableRequestsReachTheController) {
   auto p = quiet_parameters();
-  p.turntable_enabled = true;
+  p.cell.turntable_present = true;
   SimThread sim(p);
   Gateway gw(sim.port());
   ASSERT_TRUE(wait_until([&] { return gw.core.status().mode == Mode::kDisarmed; }, 2000ms));

@@ -236,7 +236,7 @@ TEST(RobotSimTcp, CommandLatencyDelaysTheMotion) {
 
 TEST(RobotSimTcp, TurntableStepsOnRequest) {
   auto p = quiet_parameters();
-  p.turntable_enabled = true;
+  p.cell.turntable_present = true;
   SimThread sim(p);
   TestClient client(sim.port());
   ASSERT_TRUE(client.next_state());

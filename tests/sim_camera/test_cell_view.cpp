@@ -1,5 +1,6 @@
 // vigor_cell_view: the eye-in-hand camera's pose from the joints and the cell geometry, its
-// parameters against robot_sim's, the rendered view, the joint-state reading and the delay line.
+// cell model (the one robot_sim reads), the rendered view, the joint-state reading and the delay
+// line.
 
 #include <gtest/gtest.h>
 
@@ -36,36 +37,19 @@ CellViewConfig clean_config() {
   return c;
 }
 
-TEST(CellViewConfig, GeometryDefaultsAreRobotSims) {
-  CellViewConfig view;
-  runtime::Parameters ours("sim_camera");
-  view.declare(ours);
-  robot_sim::SimParameters sim;
-  runtime::Parameters theirs("robot_sim");
-  sim.declare(theirs);
-
-  EXPECT_EQ(view.camera_from_flange_translation, sim.camera_from_flange_translation);
-  EXPECT_EQ(view.camera_from_flange_rotation, sim.camera_from_flange_rotation);
-  EXPECT_EQ(view.turntable_enabled, sim.turntable_enabled);
-  EXPECT_EQ(view.turntable_angle, sim.turntable_angle);
-  EXPECT_EQ(view.base_from_turntable_translation, sim.base_from_turntable_translation);
-  EXPECT_EQ(view.base_from_turntable_rotation, sim.base_from_turntable_rotation);
-  EXPECT_TRUE(view.cell_geometry().camera_from_flange.isApprox(sim.camera_from_flange()));
-  EXPECT_TRUE(view.cell_geometry().base_from_turntable.isApprox(sim.base_from_turntable()));
-}
-
-TEST(CellViewConfig, TakesRobotSimsKeys) {
-  // The same YAML lines a launch file gives robot_sim.
+TEST(CellViewConfig, ReadsTheCellModelRobotSimReads) {
+  // One world file for both simulators: the same YAML gives both the same cell.
   const std::string yaml = R"(
-camera_from_flange:
-  translation: [0.01, 0.07, -0.06]
-  rotation: [0, 0, 0.1]
-turntable:
-  enabled: true
-  angle: 0.2
-  base_from_turntable:
-    translation: [0.6, 0.05, 0.02]
-    rotation: [0, 0, 0.3]
+cell:
+  camera_from_flange:
+    translation: [0.01, 0.07, -0.06]
+    rotation: [0, 0, 0.1]
+  turntable:
+    present: true
+    angle: 0.2
+    base_from_turntable:
+      translation: [0.6, 0.05, 0.02]
+      rotation: [0, 0, 0.3]
 )";
   CellViewConfig view;
   runtime::Parameters ours("sim_camera");
@@ -76,10 +60,17 @@ turntable:
   sim.declare(theirs);
   theirs.load_string(yaml, "cell.yaml");
 
-  EXPECT_TRUE(view.cell_geometry().camera_from_flange.isApprox(sim.camera_from_flange()));
-  EXPECT_TRUE(view.cell_geometry().base_from_turntable.isApprox(sim.base_from_turntable()));
-  EXPECT_TRUE(view.cell_geometry().turntable);
-  EXPECT_DOUBLE_EQ(view.turntable_angle, 0.2);
+  EXPECT_EQ(cell::first_difference(view.cell, sim.cell), "");
+  const cell::CellModel m = view.cell.model();
+  EXPECT_TRUE(m.camera_from_flange.isApprox(
+      geometry::from_translation_rotvec({0.01, 0.07, -0.06}, {0, 0, 0.1})));
+  EXPECT_TRUE(m.turntable.base_from_turntable.isApprox(
+      geometry::from_translation_rotvec({0.6, 0.05, 0.02}, {0, 0, 0.3})));
+  EXPECT_TRUE(m.turntable.present);
+  EXPECT_DOUBLE_EQ(m.turntable.initial_angle, 0.2);
+  // A world given to only one of them is a difference that names its key.
+  theirs.set_override("cell.turntable_from_part.translation=[0, 0, 0.02]");
+  EXPECT_EQ(cell::first_difference(view.cell, sim.cell), "cell.turntable_from_part.translation");
 }
 
 TEST(CellViewConfig, RefusesBadValuesNamingTheKey) {
@@ -99,9 +90,9 @@ TEST(EyeInHandView, CameraFromObjectComposesTheCell) {
   const EyeInHandView view = EyeInHandView::from_config(c);
   const auto arm = kinematics::rx90_model();
   const JointVector q = (JointVector() << 0.1, -0.5, -1.8, 0.2, -0.7, 0.3).finished();
-  const Eigen::Isometry3d expected = c.cell_geometry().camera_from_flange *
-                                     arm.base_from_flange(q).inverse() *
-                                     c.cell_geometry().base_from_turntable * c.turntable_from_part();
+  const cell::CellModel m = c.cell.model();
+  const Eigen::Isometry3d expected = m.camera_from_flange * arm.base_from_flange(q).inverse() *
+                                     m.turntable.base_from_turntable * m.turntable_from_part;
   EXPECT_TRUE(view.camera_from_object(q, 0.0).isApprox(expected, 1e-12));
   // Without a turntable the angle changes nothing.
   EXPECT_TRUE(view.camera_from_object(q, 0.7).isApprox(expected, 1e-12));
@@ -109,14 +100,15 @@ TEST(EyeInHandView, CameraFromObjectComposesTheCell) {
 
 TEST(EyeInHandView, TurntableTurnsThePartAboutItsAxis) {
   CellViewConfig c = clean_config();
-  c.turntable_enabled = true;
-  c.base_from_turntable_translation = {0.55, 0.02, 0.0};
-  c.turntable_from_part_translation = {0.03, -0.02, 0.01};
+  c.cell.turntable_present = true;
+  c.cell.base_from_turntable_translation = {0.55, 0.02, 0.0};
+  c.cell.turntable_from_part_translation = {0.03, -0.02, 0.01};
   const EyeInHandView view = EyeInHandView::from_config(c);
   const JointVector q = kinematics::rx90_ready_joints();
+  const cell::CellModel m = c.cell.model();
   const Eigen::Isometry3d base_from_camera = view.camera_from_object(q, 0).inverse() *
-                                             c.turntable_from_part().inverse() *
-                                             c.cell_geometry().base_from_turntable.inverse();
+                                             m.turntable_from_part.inverse() *
+                                             m.turntable.base_from_turntable.inverse();
   const double angle = 15.0 * M_PI / 180.0;
   // The part's origin in the base frame, before and after the turn.
   const Eigen::Vector3d p0 = (base_from_camera * view.camera_from_object(q, 0)).translation();
@@ -162,9 +154,10 @@ TEST(EyeInHandView, RendersThePartWhereItProjects) {
   // A point on the plate's top face between the stiffeners (object (0, 0.01, 0)) is lit, the
   // image corners (beyond the part) are the background.
   Eigen::Vector2d pixel;
-  ASSERT_TRUE(view.camera().project(view.camera_from_object(q, 0) * Eigen::Vector3d(0, 0.01, 0),
-                                    pixel));
-  const int on_part = image.at<std::uint8_t>(static_cast<int>(pixel.y()), static_cast<int>(pixel.x()));
+  ASSERT_TRUE(
+      view.camera().project(view.camera_from_object(q, 0) * Eigen::Vector3d(0, 0.01, 0), pixel));
+  const int on_part =
+      image.at<std::uint8_t>(static_cast<int>(pixel.y()), static_cast<int>(pixel.x()));
   EXPECT_GT(on_part, 60);
   EXPECT_EQ(image.at<std::uint8_t>(2, 2), 30);
   EXPECT_EQ(image.at<std::uint8_t>(477, 637), 30);

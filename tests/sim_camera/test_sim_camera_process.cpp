@@ -105,7 +105,7 @@ msg::JointState joint_state(const kinematics::JointVector& q, double turntable) 
 const std::vector<std::string> kSettings = {
     "camera_id=simtest",     "rate_hz=25",          "latency_ms=60",
     "render.noise_sigma=0",  "render.seed=7",       "render.clutter=true",
-    "turntable.enabled=true", "render.occlusion.fraction=0.1"};
+    "cell.turntable.present=true", "render.occlusion.fraction=0.1"};
 
 sim::EyeInHandView reference_view() {
   sim::CellViewConfig c;

@@ -49,8 +49,7 @@ ControllerServer::ControllerServer(const SimParameters& params)
     : params_(validated(params)),
       arm_(kinematics::rx90_model()),
       sim_(params_.simulator(), params_.initial_q()),
-      turntable_(params_.turntable_angle, params_.turntable_speed),
-      cell_(params_.cell()),
+      turntable_(params_.cell.model().turntable),
       listener_(link::listen_tcp(params_.address, static_cast<uint16_t>(params_.port))),
       port_(link::bound_port(listener_)) {
   if (!params_.csv_log.empty()) {
@@ -135,11 +134,11 @@ CycleInput ControllerServer::read_client(uint64_t now_ns) {
         ++late_commands_;
       }
     } else if (const auto* t = std::get_if<link::TurntableRequest>(&m.payload)) {
-      if (params_.turntable_enabled) {
+      if (params_.cell.turntable_present) {
         spdlog::info("{}: turntable to {:.6f} rad", params_.name, t->angle);
         turntable_.request(t->angle);
       } else {
-        spdlog::warn("{}: turntable request ignored: no turntable (turntable.enabled)",
+        spdlog::warn("{}: turntable request ignored: no turntable (cell.turntable.present)",
                      params_.name);
       }
     } else if (const auto* h = std::get_if<link::Hello>(&m.payload)) {

@@ -1,6 +1,5 @@
 #include "vigor/robot_sim/sim_parameters.hpp"
 
-#include "vigor/geometry/se3.hpp"
 #include "vigor/kinematics/rx90.hpp"
 
 namespace vigor::robot_sim {
@@ -9,7 +8,6 @@ namespace {
 kinematics::JointVector to_joints(const std::vector<double>& v) {
   return Eigen::Map<const kinematics::JointVector>(v.data());
 }
-Eigen::Vector3d to_vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 std::vector<double> from_joints(const kinematics::JointVector& q) {
   return {q.data(), q.data() + q.size()};
 }
@@ -42,19 +40,7 @@ void SimParameters::declare(runtime::Parameters& p) {
   p.declare("noise_seed", noise_seed, 1, "seed of the encoder noise", Range{0, 2e9});
   p.declare("initial_joints", initial_joints, from_joints(kinematics::rx90_ready_joints()),
             "joint positions at start, rad (default: the RX90 ready pose)", 6);
-  p.declare("camera_from_flange.translation", camera_from_flange_translation, {0, 0.08, -0.05},
-            "eye-in-hand mount: translation of camera_from_flange, m", 3, Range{-2, 2});
-  p.declare("camera_from_flange.rotation", camera_from_flange_rotation, {0, 0, 0},
-            "eye-in-hand mount: rotation vector of camera_from_flange, rad", 3, Range{-4, 4});
-  p.declare("turntable.enabled", turntable_enabled, false, "a turntable carries the part");
-  p.declare("turntable.angle", turntable_angle, 0.0, "turntable angle at start, rad", Range{-7, 7});
-  p.declare("turntable.speed", turntable_speed, 0.0,
-            "turntable speed towards a requested angle, rad/s (0: steps at once)", Range{0, 10});
-  p.declare("turntable.base_from_turntable.translation", base_from_turntable_translation,
-            {0.55, 0, 0}, "turntable axis position in the robot base frame, m", 3, Range{-5, 5});
-  p.declare("turntable.base_from_turntable.rotation", base_from_turntable_rotation, {0, 0, 0},
-            "turntable frame orientation in the base frame (its z is the axis), rad", 3,
-            Range{-4, 4});
+  cell.declare(p);
   p.declare("log.csv", csv_log, "", "CSV file of every cycle (index, time, q, qdot); empty: none");
 }
 
@@ -77,16 +63,6 @@ kinematics::JointVector SimParameters::acceleration() const {
 }
 kinematics::JointVector SimParameters::deceleration() const { return to_joints(stop_deceleration); }
 
-Eigen::Isometry3d SimParameters::camera_from_flange() const {
-  return geometry::from_translation_rotvec(to_vec3(camera_from_flange_translation),
-                                           to_vec3(camera_from_flange_rotation));
-}
-
-Eigen::Isometry3d SimParameters::base_from_turntable() const {
-  return geometry::from_translation_rotvec(to_vec3(base_from_turntable_translation),
-                                           to_vec3(base_from_turntable_rotation));
-}
-
 ArmSimulatorConfig SimParameters::simulator() const {
   ArmSimulatorConfig c;
   c.limits = kinematics::rx90_description().limits;
@@ -98,10 +74,6 @@ ArmSimulatorConfig SimParameters::simulator() const {
   c.encoder_noise = encoder_noise;
   c.noise_seed = static_cast<unsigned>(noise_seed);
   return c;
-}
-
-CellGeometry SimParameters::cell() const {
-  return {camera_from_flange(), turntable_enabled, base_from_turntable()};
 }
 
 }  // namespace vigor::robot_sim

@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 
-#include "vigor/geometry/se3.hpp"
 #include "vigor/runtime/parameters.hpp"
 
 #ifndef VIGOR_DEFAULT_MODEL_FILE
@@ -11,37 +10,9 @@
 
 namespace vigor::sim {
 
-namespace {
-Eigen::Isometry3d pose_of(const std::vector<double>& t, const std::vector<double>& r) {
-  return geometry::from_translation_rotvec({t[0], t[1], t[2]}, {r[0], r[1], r[2]});
-}
-}  // namespace
-
 void CellViewConfig::declare(runtime::Parameters& p) {
   using runtime::Range;
-  // Same keys, defaults and ranges as robot_sim (components/robot_sim/src/sim_parameters.cpp).
-  p.declare("camera_from_flange.translation", camera_from_flange_translation, {0, 0.08, -0.05},
-            "eye-in-hand mount: translation of camera_from_flange, m", 3, Range{-2, 2});
-  p.declare("camera_from_flange.rotation", camera_from_flange_rotation, {0, 0, 0},
-            "eye-in-hand mount: rotation vector of camera_from_flange, rad", 3, Range{-4, 4});
-  p.declare("turntable.enabled", turntable_enabled, false, "a turntable carries the part");
-  p.declare("turntable.angle", turntable_angle, 0.0,
-            "turntable angle, rad, while robot/joint_state carries no 'turntable' entry",
-            Range{-7, 7});
-  p.declare("turntable.base_from_turntable.translation", base_from_turntable_translation,
-            {0.55, 0, 0}, "turntable axis position in the robot base frame, m", 3, Range{-5, 5});
-  p.declare("turntable.base_from_turntable.rotation", base_from_turntable_rotation, {0, 0, 0},
-            "turntable frame orientation in the base frame (its z is the axis), rad", 3,
-            Range{-4, 4});
-  // Default: the part's centre on the optical axis of the camera at robot_sim's ready pose
-  // (camera at (0.508, -0.08, 0.375) m in the base frame, looking down, its x axis along -x of
-  // the base), the plate (10 mm thick) resting on the table, its long side along the image's.
-  p.declare("turntable.turntable_from_part.translation", turntable_from_part_translation,
-            {-0.041624, -0.08, 0.01},
-            "the part on the turntable (or, without one, in the turntable frame): translation, m",
-            3, Range{-5, 5});
-  p.declare("turntable.turntable_from_part.rotation", turntable_from_part_rotation, {0, 0, 0},
-            "the part on the turntable: rotation vector, rad", 3, Range{-4, 4});
+  cell.declare(p);
 
   p.declare("model_file", model_file, VIGOR_DEFAULT_MODEL_FILE, "CAD model of the part (OBJ)");
   p.declare("camera_info_file", camera_info_file, "",
@@ -68,19 +39,6 @@ void CellViewConfig::declare(runtime::Parameters& p) {
   p.declare("render.seed", seed, 1,
             "seed of the noise, albedo, occluder and manufacturing error (same seed, same images)",
             Range{0, 2e9});
-}
-
-robot_sim::CellGeometry CellViewConfig::cell_geometry() const {
-  robot_sim::CellGeometry cell;
-  cell.camera_from_flange = pose_of(camera_from_flange_translation, camera_from_flange_rotation);
-  cell.turntable = turntable_enabled;
-  cell.base_from_turntable =
-      pose_of(base_from_turntable_translation, base_from_turntable_rotation);
-  return cell;
-}
-
-Eigen::Isometry3d CellViewConfig::turntable_from_part() const {
-  return pose_of(turntable_from_part_translation, turntable_from_part_rotation);
 }
 
 scene::RenderOptions CellViewConfig::render_options() const {

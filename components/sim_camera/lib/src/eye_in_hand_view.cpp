@@ -7,12 +7,10 @@
 
 namespace vigor::sim {
 
-EyeInHandView::EyeInHandView(kinematics::ArmModel arm, robot_sim::CellGeometry cell,
-                             const Eigen::Isometry3d& turntable_from_part, scene::Model model,
+EyeInHandView::EyeInHandView(kinematics::ArmModel arm, cell::CellModel cell, scene::Model model,
                              geometry::CameraModel camera, const scene::RenderOptions& options)
     : arm_(std::move(arm)),
       cell_(cell),
-      turntable_from_part_(turntable_from_part),
       model_(std::move(model)),
       renderer_(model_, camera, options) {}
 
@@ -29,17 +27,13 @@ EyeInHandView EyeInHandView::from_config(const CellViewConfig& config) {
   } catch (const std::exception& e) {
     throw std::runtime_error("camera_info_file: " + std::string(e.what()));
   }
-  return EyeInHandView(kinematics::rx90_model(), config.cell_geometry(),
-                       config.turntable_from_part(), std::move(model),
+  return EyeInHandView(kinematics::rx90_model(), config.cell.model(), std::move(model),
                        geometry::CameraModel(intrinsics), config.render_options());
 }
 
 Eigen::Isometry3d EyeInHandView::camera_from_object(const kinematics::JointVector& q,
                                                     double turntable_angle) const {
-  const Eigen::Isometry3d base_from_camera = robot_sim::base_from_camera(arm_, q, cell_);
-  const Eigen::Isometry3d base_from_part =
-      robot_sim::base_from_part(cell_, turntable_angle, turntable_from_part_);
-  return base_from_camera.inverse() * base_from_part;
+  return cell_.camera_from_part(arm_, q, turntable_angle);
 }
 
 cv::Mat EyeInHandView::render(const kinematics::JointVector& q, double turntable_angle) {
@@ -47,15 +41,14 @@ cv::Mat EyeInHandView::render(const kinematics::JointVector& q, double turntable
 }
 
 std::optional<CellJoints> cell_joints_from(const std::vector<std::string>& names,
-                                           const std::vector<double>& positions,
-                                           std::string* why) {
+                                           const std::vector<double>& positions, std::string* why) {
   const auto fail = [&](const std::string& what) -> std::optional<CellJoints> {
     if (why) *why = what;
     return std::nullopt;
   };
   if (positions.size() < static_cast<size_t>(kinematics::kJointCount)) {
-    return fail("position has " + std::to_string(positions.size()) + " entries, expected at least " +
-                std::to_string(kinematics::kJointCount));
+    return fail("position has " + std::to_string(positions.size()) +
+                " entries, expected at least " + std::to_string(kinematics::kJointCount));
   }
   CellJoints joints;
   for (int i = 0; i < kinematics::kJointCount; ++i) {
@@ -67,7 +60,8 @@ std::optional<CellJoints> cell_joints_from(const std::vector<std::string>& names
   for (size_t i = kinematics::kJointCount; i < names.size() && i < positions.size(); ++i) {
     if (names[i] == "turntable") turntable = i;
   }
-  if (turntable == positions.size() && positions.size() > static_cast<size_t>(kinematics::kJointCount)) {
+  if (turntable == positions.size() &&
+      positions.size() > static_cast<size_t>(kinematics::kJointCount)) {
     turntable = static_cast<size_t>(kinematics::kJointCount);
   }
   if (turntable < positions.size()) {

@@ -12,10 +12,10 @@
 #include <memory>
 #include <mutex>
 
+#include "vigor/cell/turntable_drive.hpp"
 #include "vigor/kinematics/arm_model.hpp"
 #include "vigor/link/connection.hpp"
 #include "vigor/robot_sim/arm_simulator.hpp"
-#include "vigor/robot_sim/cell.hpp"
 #include "vigor/robot_sim/sim_parameters.hpp"
 
 namespace vigor::robot_sim {
@@ -43,7 +43,6 @@ class ControllerServer {
   ~ControllerServer();
 
   uint16_t port() const { return port_; }
-  const CellGeometry& cell() const { return cell_; }
 
   // Runs control cycles until `stop` becomes true (checked every cycle).
   void run(const std::atomic<bool>& stop);
@@ -64,8 +63,7 @@ class ControllerServer {
   SimParameters params_;
   kinematics::ArmModel arm_;
   ArmSimulator sim_;
-  Turntable turntable_;
-  CellGeometry cell_;
+  cell::TurntableDrive turntable_;
   link::Socket listener_;
   uint16_t port_ = 0;
   link::Connection client_;

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "vigor/cell/cell_model_parameters.hpp"
 #include "vigor/kinematics/types.hpp"
 #include "vigor/robot_sim/arm_simulator.hpp"
-#include "vigor/robot_sim/cell.hpp"
 #include "vigor/runtime/parameters.hpp"
 
 namespace vigor::robot_sim {
@@ -26,15 +26,9 @@ struct SimParameters {
   std::vector<double> stop_deceleration;   // rad/s^2 per joint, the watchdog's stop
   double encoder_noise = 0;                // rad, standard deviation
   int noise_seed = 1;
-  std::vector<double> initial_joints;                  // rad
-  std::vector<double> camera_from_flange_translation;  // m
-  std::vector<double> camera_from_flange_rotation;     // rotation vector, rad
-  bool turntable_enabled = false;
-  double turntable_angle = 0;  // rad, initial (and target until told otherwise)
-  double turntable_speed = 0;  // rad/s, 0 = steps at once
-  std::vector<double> base_from_turntable_translation;
-  std::vector<double> base_from_turntable_rotation;
-  std::string csv_log;  // "" = no log
+  std::vector<double> initial_joints;  // rad
+  cell::CellModelParameters cell;      // the world it simulates (the turntable is its 7th axis)
+  std::string csv_log;                 // "" = no log
 
   // Binds every field to `params` (defaults applied at once).
   void declare(runtime::Parameters& params);
@@ -44,11 +38,8 @@ struct SimParameters {
   kinematics::JointVector initial_q() const;
   kinematics::JointVector acceleration() const;
   kinematics::JointVector deceleration() const;
-  Eigen::Isometry3d camera_from_flange() const;
-  Eigen::Isometry3d base_from_turntable() const;
   // What robot_sim builds from them (also the in-process cell of the experiments).
   ArmSimulatorConfig simulator() const;
-  CellGeometry cell() const;
 };
 
 }  // namespace vigor::robot_sim

@@ -1,9 +1,7 @@
 #pragma once
 // The image of the eye-in-hand camera of the simulated cell: forward kinematics to the flange,
-// the camera mount, the part on its turntable, and the scene renderer (paper §2, Fig. 4).
-//
-//   camera_from_object(q, a) = camera_from_flange * base_from_flange(q)^-1 * base_from_part(a)
-//   base_from_part(a)        = base_from_turntable * Rz(a) * turntable_from_part
+// the cell model (camera mount, the part on its turntable: cell::CellModel::camera_from_part),
+// and the scene renderer (paper §2, Fig. 4).
 //
 // Not thread-safe (the KDL solvers and the renderer keep scratch state): one per thread.
 
@@ -14,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "vigor/cell/cell_model.hpp"
 #include "vigor/geometry/camera_model.hpp"
 #include "vigor/kinematics/arm_model.hpp"
-#include "vigor/robot_sim/cell.hpp"
 #include "vigor/scene/model.hpp"
 #include "vigor/scene/renderer.hpp"
 #include "vigor/sim/cell_view_config.hpp"
@@ -25,8 +23,7 @@ namespace vigor::sim {
 
 class EyeInHandView {
  public:
-  EyeInHandView(kinematics::ArmModel arm, robot_sim::CellGeometry cell,
-                const Eigen::Isometry3d& turntable_from_part, scene::Model model,
+  EyeInHandView(kinematics::ArmModel arm, cell::CellModel cell, scene::Model model,
                 geometry::CameraModel camera, const scene::RenderOptions& options);
   // The RX90 (nominal), the model and camera files and the options of `config`. Throws
   // std::runtime_error naming the file if the model or the camera_info cannot be read.
@@ -39,11 +36,11 @@ class EyeInHandView {
 
   const geometry::CameraModel& camera() const { return renderer_.camera(); }
   const scene::Model& model() const { return model_; }
+  const cell::CellModel& cell() const { return cell_; }
 
  private:
   kinematics::ArmModel arm_;
-  robot_sim::CellGeometry cell_;
-  Eigen::Isometry3d turntable_from_part_;
+  cell::CellModel cell_;
   scene::Model model_;
   scene::SceneRenderer renderer_;
 };
