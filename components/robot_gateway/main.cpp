@@ -11,6 +11,7 @@
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/latest_value.hpp"
 #include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/robot_mode.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 
@@ -34,25 +35,18 @@ struct GatewayConfig {
   }
 };
 
-msg::RobotMode to_msg(Mode m) {
-  switch (m) {
-    case Mode::kDisconnected:
-      return msg::ROBOT_DISCONNECTED;
-    case Mode::kDisarmed:
-      return msg::ROBOT_DISARMED;
-    case Mode::kArmed:
-      return msg::ROBOT_ARMED;
-    case Mode::kStopping:
-      return msg::ROBOT_STOPPING;
-    case Mode::kJogging:
-      return msg::ROBOT_JOGGING;
-    case Mode::kMoving:
-      return msg::ROBOT_MOVING;
-    case Mode::kFault:
-      return msg::ROBOT_FAULT;
-  }
-  return msg::ROBOT_FAULT;
-}
+// The core's Mode is RobotStatus.mode value for value, and runtime::robot_mode_name spells both.
+static_assert(static_cast<uint32_t>(Mode::kDisconnected) == msg::ROBOT_DISCONNECTED &&
+              static_cast<uint32_t>(Mode::kDisarmed) == msg::ROBOT_DISARMED &&
+              static_cast<uint32_t>(Mode::kArmed) == msg::ROBOT_ARMED &&
+              static_cast<uint32_t>(Mode::kStopping) == msg::ROBOT_STOPPING &&
+              static_cast<uint32_t>(Mode::kJogging) == msg::ROBOT_JOGGING &&
+              static_cast<uint32_t>(Mode::kMoving) == msg::ROBOT_MOVING &&
+              static_cast<uint32_t>(Mode::kFault) == msg::ROBOT_FAULT);
+static_assert(runtime::kRobotModeNames.size() == msg::ROBOT_FAULT + 1,
+              "a RobotMode without a name in vigor/runtime/robot_mode.hpp");
+
+msg::RobotMode to_msg(Mode m) { return static_cast<msg::RobotMode>(m); }
 
 class RobotGateway {
  public:

@@ -357,7 +357,6 @@ TEST(GatewayCore, MoveToFollowsATrapezoidAndArrives) {
   JointVector goal = kinematics::rx90_ready_joints();
   goal[0] += 0.3;
   goal[4] -= 0.2;
-  ASSERT_TRUE(cell.core.store_position("start").accepted());
   ASSERT_TRUE(cell.core.move_to(goal).accepted());
   EXPECT_EQ(cell.core.arm().kind, Outcome::kRefused);  // one motion at a time
   double peak = 0;
@@ -370,11 +369,10 @@ TEST(GatewayCore, MoveToFollowsATrapezoidAndArrives) {
   EXPECT_LE((cell.controller.q() - goal).cwiseAbs().maxCoeff(), 2e-4);
   // Joint 1 travels most: its peak is the move speed (0.3 x 0.5 x 356 deg/s) at most.
   EXPECT_LE(peak, 0.3 * 0.5 * deg(356) + 1e-6);
-  // And back to the stored position.
-  ASSERT_TRUE(cell.core.move_to_stored("start").accepted());
+  // And back where it started (`vigor op` keeps named positions; the gateway gets joints).
+  ASSERT_TRUE(cell.core.move_to(kinematics::rx90_ready_joints()).accepted());
   cell.controller.run(3000);
   EXPECT_LE((cell.controller.q() - kinematics::rx90_ready_joints()).cwiseAbs().maxCoeff(), 2e-4);
-  EXPECT_EQ(cell.core.move_to_stored("nowhere").kind, Outcome::kRefused);
   JointVector beyond = goal;
   beyond[2] = deg(143);
   EXPECT_EQ(cell.core.move_to(beyond).kind, Outcome::kRefused);

@@ -1,10 +1,16 @@
-# vigor_gateway_core: screws to joint velocities, motion guards, arm/disarm and the controller
-# link client, without DDS (components/robot_gateway/main.cpp wires it to topics).
+# vigor_gateway_core: screws to joint velocities, motion guards, the mode machine and its motion
+# sources, and the controller link client, without DDS (components/robot_gateway/main.cpp wires it to topics).
 vigor_add_library(vigor_gateway_core
   SOURCES
     src/gateway_parameters.cpp
     src/screw_mapper.cpp
     src/motion_guards.cpp
+    src/motion_source.cpp
+    src/screw_source.cpp
+    src/jog_source.cpp
+    src/move_to_source.cpp
+    src/stop_ramp_source.cpp
+    src/mode_machine.cpp
     src/gateway_core.cpp
     src/controller_client.cpp
   PUBLIC_DEPS vigor_kinematics vigor_controller_link vigor_parameters Eigen3::Eigen Threads::Threads

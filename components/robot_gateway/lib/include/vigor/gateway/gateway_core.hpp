@@ -2,47 +2,31 @@
 // Everything the robot gateway decides, without DDS and without sockets: it is fed screws,
 // operator requests and controller States, and answers each State with one Command.
 //
-// Modes (as RobotStatus.mode):
-//   disconnected --link up--> disarmed (or fault when a stop reason is latched)
-//   disarmed --arm--> armed (screws followed)      disarmed --jog--> jogging (deadman)
-//   disarmed --move_to--> moving (trapezoid)       moving --arrived--> disarmed
-//   armed|jogging|moving --disarm, deadman released--> stopping --at rest--> disarmed
-//   any --stop, deadline, refused screw while armed, controller fault, link lost while moving-->
-//        latched stop reason, stopping --at rest--> fault
-//   fault --clear (arm at rest; the controller is re-armed if it stopped)--> disarmed
-// A latched stop reason stays until clear(); arm, jog and move_to are refused while one is.
-// Every mode's joint velocities go through the motion guards (motion_guards.hpp); controlled
-// stops ramp down along the path at limits.stop_deceleration.
+// The mode machine (mode_machine.hpp: modes, latched stop, arm/disarm/clear rules) chooses the
+// motion source that drives the arm: screws when armed (screw_source.hpp), the operator's jog
+// (jog_source.hpp), a move-to (move_to_source.hpp) or a controlled stop (stop_ramp_source.hpp).
+// Each cycle the active source computes a joint velocity and may report an event (a missed
+// deadline, an arrival) that the mode machine acts on; the core only wires them. Every mode's
+// joint velocities go through the motion guards (motion_guards.hpp); controlled stops ramp down
+// along the path at limits.stop_deceleration.
 //
-// Thread-safe: DDS callbacks and the controller client may call it concurrently.
-
-#include <map>
+// Thread-safe: DDS callbacks and the controller client may call it concurrently (one lock; the
+// controller link's cycle allocates only on a change of mode).
 #include <mutex>
-#include <optional>
 #include <string>
 
 #include "vigor/gateway/clock.hpp"
 #include "vigor/gateway/gateway_parameters.hpp"
+#include "vigor/gateway/jog_source.hpp"
+#include "vigor/gateway/mode_machine.hpp"
 #include "vigor/gateway/motion_guards.hpp"
+#include "vigor/gateway/move_to_source.hpp"
 #include "vigor/gateway/screw_mapper.hpp"
-#include "vigor/kinematics/motion_limits.hpp"
+#include "vigor/gateway/screw_source.hpp"
+#include "vigor/gateway/stop_ramp_source.hpp"
 #include "vigor/link/protocol.hpp"
 
 namespace vigor::gateway {
-
-enum class Mode { kDisconnected, kDisarmed, kArmed, kStopping, kJogging, kMoving, kFault };
-std::string to_string(Mode mode);
-
-struct ScrewInput {
-  std::string frame_id;
-  Twist twist = Twist::Zero();  // (v, w), the camera's body twist
-};
-
-struct Outcome {
-  enum Kind { kAccepted, kIgnored, kRefused } kind = kAccepted;
-  std::string reason;  // why it was ignored or refused
-  bool accepted() const { return kind == kAccepted; }
-};
 
 struct GatewayStatus {
   Mode mode = Mode::kDisconnected;
@@ -80,9 +64,6 @@ class GatewayCore {
   Outcome jog_joints(const JointVector& velocity);  // rad/s; repeat to keep moving (deadman)
   Outcome jog_cartesian(const Twist& base_twist);   // flange twist in the base frame; repeat
   Outcome move_to(const JointVector& goal);         // rad
-  Outcome store_position(const std::string& name);  // the current measured joints
-  Outcome move_to_stored(const std::string& name);
-  std::optional<JointVector> stored_position(const std::string& name) const;
 
   // The controller link.
   void on_connected(uint32_t cycle_period_ns);
@@ -94,54 +75,27 @@ class GatewayCore {
   const GatewayParameters& parameters() const { return params_; }
 
  private:
-  bool moving_mode() const;
-  void latch(const std::string& reason, uint32_t limit_bits = 0);
-  void begin_stop(Mode after);
-  Outcome refuse(const std::string& reason);
-  std::string motion_refusal() const;  // why a motion request cannot start now ("" if it can)
-  JointVector desired_velocity(bool& cartesian, double& condition_now, double& condition_ahead,
-                               uint32_t& limits);
-  Twist saturate_twist(const Twist& t, double max_linear, double max_angular,
-                       bool& saturated) const;
-  double seconds_since(uint64_t controller_ns) const;
+  void apply(const Transition& t);  // after the mode machine acted
+  Outcome refuse_screw(const std::string& reason);
+  MotionDemand drive(Source source, Nanoseconds now) const;  // what `source` wants this cycle
+  MotionDemand demand(Nanoseconds now);  // the active source's, its event acted on
+  GuardedVelocity guarded(const MotionDemand& demand) const;
 
   const GatewayParameters params_;
   const Clock& clock_;
-  ScrewMapper mapper_;
-  MotionGuardConfig guards_;
+  const ScrewMapper mapper_;
+  const MotionGuardConfig guards_;
   mutable std::mutex mutex_;
 
-  Mode mode_ = Mode::kDisconnected;
-  Mode after_stop_ = Mode::kDisarmed;
-  std::string stop_reason_;
-  uint32_t stop_limit_bits_ = 0;  // limit bits of the cause of the current stop (deadline)
-  bool connected_ = false;
+  ModeMachine modes_;
+  ScrewSource screw_;
+  JogSource jog_;
+  MoveToSource move_;
+  StopRampSource ramp_;
+
   double nominal_dt_ = 0.004;
-
-  // Latest controller state.
-  bool have_state_ = false;
-  GatewayJointState joints_;
-  link::ControllerStatus controller_status_ = link::ControllerStatus::kWaiting;
-  uint32_t controller_faults_ = 0;
+  GatewayJointState joints_;  // from the latest controller State
   double dt_ = 0.004;
-  bool rearming_ = false;
-  Nanoseconds rearm_deadline_{0};
-
-  // Mode data.
-  Twist screw_ = Twist::Zero();
-  std::optional<Nanoseconds> screw_time_;
-  Nanoseconds armed_time_{0};
-  struct Jog {
-    bool cartesian = false;
-    JointVector joints = JointVector::Zero();
-    Twist twist = Twist::Zero();
-    Nanoseconds time{0};
-  } jog_;
-  kinematics::JointTrapezoid move_;
-  uint64_t move_start_ns_ = 0;
-  kinematics::StopRamp ramp_;
-  uint64_t ramp_start_ns_ = 0;
-
   JointVector last_command_ = JointVector::Zero();
   uint64_t last_command_time_ns_ = 0;  // controller time of the State last_command_ answered
   uint32_t active_limits_ = 0;
@@ -149,10 +103,6 @@ class GatewayCore {
   uint64_t refused_ = 0;
   Nanoseconds last_refusal_log_{0};
   uint64_t refusals_since_log_ = 0;
-  std::map<std::string, JointVector> stored_;
 };
-
-// "watchdog, client lost" for the link::fault bits.
-std::string describe_controller_faults(uint32_t faults);
 
 }  // namespace vigor::gateway
