@@ -15,6 +15,7 @@
 #include "vigor/operator/stored_positions.hpp"
 #include "vigor/runtime/logging.hpp"
 #include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/robot_mode.hpp"
 #include "vigor/runtime/stop_signal.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
@@ -23,26 +24,6 @@ using namespace vigor;
 using runtime::QosKind;
 
 namespace {
-
-const char* mode_name(msg::RobotMode m) {
-  switch (m) {
-    case msg::ROBOT_DISCONNECTED:
-      return "DISCONNECTED";
-    case msg::ROBOT_DISARMED:
-      return "DISARMED";
-    case msg::ROBOT_ARMED:
-      return "ARMED";
-    case msg::ROBOT_STOPPING:
-      return "STOPPING";
-    case msg::ROBOT_JOGGING:
-      return "JOGGING";
-    case msg::ROBOT_MOVING:
-      return "MOVING";
-    case msg::ROBOT_FAULT:
-      return "FAULT";
-  }
-  return "?";
-}
 
 const char* severity_name(msg::Severity s) {
   switch (s) {
@@ -83,7 +64,7 @@ class CellView {
     std::ostringstream out;
     out << std::fixed << std::setprecision(4);
     if (robot_) {
-      out << "robot: " << mode_name(robot_->mode())
+      out << "robot: " << runtime::robot_mode_name(robot_->mode())
           << (robot_->controller_connected() ? "" : " (controller not connected)");
       if (robot_->stop_reason().size() > 0)
         out << "  stop reason: " << robot_->stop_reason().to_string();

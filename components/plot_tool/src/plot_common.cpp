@@ -3,14 +3,15 @@
 #include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
+#include <iterator>
+
+#include "vigor/runtime/robot_mode.hpp"
 
 namespace vigor::plot::detail {
 
 namespace {
 
-// vigor::msg::RobotMode, in enumerator order.
-constexpr const char* kModeNames[] = {"DISCONNECTED", "DISARMED", "ARMED", "STOPPING",
-                                      "JOGGING",      "MOVING",   "FAULT"};
+// vigor::msg::RobotMode, in enumerator order (as runtime::kRobotModeNames).
 const Color kModeColours[] = {
     {150, 150, 150},  // DISCONNECTED
     {205, 185, 160},  // DISARMED: grey-blue
@@ -20,12 +21,15 @@ const Color kModeColours[] = {
     {200, 120, 30},   // MOVING: blue
     {40, 40, 220},    // FAULT: red
 };
+static_assert(std::size(kModeColours) == runtime::kRobotModeNames.size());
 constexpr int kModeStopping = 3;
 constexpr int kModeFault = 6;
 
 bool is_stop(int mode) { return mode == kModeStopping || mode == kModeFault; }
 
-Color mode_colour(int mode) { return mode >= 0 && mode < 7 ? kModeColours[mode] : kGrey; }
+Color mode_colour(int mode) {
+  return mode >= 0 && mode < static_cast<int>(std::size(kModeColours)) ? kModeColours[mode] : kGrey;
+}
 
 }  // namespace
 
@@ -35,16 +39,12 @@ Window time_window(const Recording& recording, const PlotOptions& options) {
   return w;
 }
 
-std::string robot_mode_name(int mode) {
-  return mode >= 0 && mode < 7 ? kModeNames[mode] : "mode " + std::to_string(mode);
-}
-
 std::vector<StopEvent> stop_events(const Recording& recording) {
   std::vector<StopEvent> events;
   int previous = -1;
   for (const auto& s : recording.statuses) {
     if (is_stop(s.mode) && !is_stop(previous)) {
-      events.push_back({s.t, robot_mode_name(s.mode), s.stop_reason});
+      events.push_back({s.t, runtime::robot_mode_name(s.mode), s.stop_reason});
     } else if (is_stop(s.mode) && !events.empty() && events.back().reason.empty()) {
       events.back().reason = s.stop_reason;  // the reason may come a cycle after the mode
     }
@@ -59,7 +59,7 @@ void add_robot_status(Chart& chart, const Recording& recording) {
     std::size_t j = i;
     while (j + 1 < statuses.size() && statuses[j + 1].mode == statuses[i].mode) ++j;
     const double end = j + 1 < statuses.size() ? statuses[j + 1].t : statuses[j].t;
-    chart.add(Band{statuses[i].t, end, "robot " + robot_mode_name(statuses[i].mode),
+    chart.add(Band{statuses[i].t, end, "robot " + runtime::robot_mode_name(statuses[i].mode),
                    mode_colour(statuses[i].mode), is_stop(statuses[i].mode)});
     i = j + 1;
   }

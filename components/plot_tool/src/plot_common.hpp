@@ -20,7 +20,6 @@ struct StopEvent {
   std::string mode;
   std::string reason;
 };
-std::string robot_mode_name(int mode);
 std::vector<StopEvent> stop_events(const Recording& recording);
 // The robot mode as a band under `chart` and each stop as a labelled marker.
 void add_robot_status(Chart& chart, const Recording& recording);
