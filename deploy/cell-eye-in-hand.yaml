@@ -38,7 +38,7 @@ processes:
     args: [--set, "target_file=${VIGOR_RUN_DIR}/pose_servo_target.yaml",
            --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
            --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
-           --set, "camera_from_flange=[0, 0.08, -0.05, 0, 0, 0]",
+           --set, "calibration.camera_from_flange=[0, 0.08, -0.05, 0, 0, 0]",
            # the image must not move more than the tracker's 12 px search range per frame at
            # 25 Hz: 0.15 rad/s and 0.05 m/s move the part's image by about 5 px a frame
            --set, max_angular_rad_s=0.15, --set, max_linear_m_s=0.05]

@@ -36,8 +36,8 @@ struct PoseServoConfig {
               "CAD model the tracker uses (its hash guards the target)");
     p.declare("camera_info_file", camera_info_file, "",
               "camera_info YAML of the camera (guards the target)");
-    p.declare("camera_from_flange", camera_from_flange, {0, 0, 0, 0, 0, 0},
-              "Camera -> end-effector transform tx ty tz rx ry rz (guards the target)", 6);
+    p.declare("calibration.camera_from_flange", camera_from_flange, {0, 0, 0, 0, 0, 0},
+              "Calibrated camera -> end-effector transform tx ty tz rx ry rz (guards the target)", 6);
     p.declare("pose_timeout_ms", pose_timeout_ms, 200.0,
               "A pose older than this stops the servo (zero screw)", {1.0, 10000.0});
     p.declare("screw_deadline_ms", screw_deadline_ms, 100.0,

@@ -146,7 +146,7 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
     declare_servo_gains(p, c.gains);
     apply(p, parameter_arguments_of(file, "pose_servo"),
           {"pose_topic", "screw_topic", "command_topic", "target_file", "model_file",
-           "camera_info_file", "camera_from_flange", "pose_timeout_ms", "screw_deadline_ms",
+           "camera_info_file", "calibration.camera_from_flange", "pose_timeout_ms", "screw_deadline_ms",
            "idle_rate_hz"},
           where("pose_servo"));
   }

@@ -53,7 +53,7 @@ TEST(GatewayCore, ArmedScrewMovesTheCameraAsCommanded) {
   EXPECT_GT(cell.controller.v().norm(), 0.0);
   // The camera moves along its own z axis: compare the camera pose before and after.
   const auto arm = kinematics::rx90_model();
-  const auto mount = cell.core.parameters().camera_from_flange();
+  const auto mount = cell.core.parameters().calibrated_camera_from_flange();
   const Eigen::Isometry3d c0 =
       arm.base_from_flange(kinematics::rx90_ready_joints()) * mount.inverse();
   const Eigen::Isometry3d c1 = arm.base_from_flange(cell.controller.q()) * mount.inverse();
@@ -111,7 +111,7 @@ TEST(GatewayCore, OverSpeedScrewIsSaturatedWithDirectionKept) {
   const JointVector qdot = cell.controller.step();
   EXPECT_TRUE(cell.core.status().active_limits & limit::kVelocity);
   // The flange twist produced equals the requested one scaled by one factor.
-  const ScrewMapper mapper(kinematics::rx90_model(), cell.core.parameters().camera_from_flange(),
+  const ScrewMapper mapper(kinematics::rx90_model(), cell.core.parameters().calibrated_camera_from_flange(),
                            0.05, 0.05);
   const Twist produced =
       kinematics::rx90_model().jacobian_flange(kinematics::rx90_ready_joints()) * qdot;
@@ -179,7 +179,7 @@ TEST(GatewayCore, JointLimitApproachedUnderAScrewHalts) {
   q0[0] = deg(150);
   Cell cell({"guards.singularity=false", "screw.deadline_ms=10000"}, q0);
   const auto arm = kinematics::rx90_model();
-  const auto mount = cell.core.parameters().camera_from_flange();
+  const auto mount = cell.core.parameters().calibrated_camera_from_flange();
   const Eigen::Isometry3d base_from_camera = arm.base_from_flange(q0) * mount.inverse();
   // A base twist of pure rotation about base z, as the camera's body twist.
   Twist base_twist;
@@ -213,7 +213,7 @@ TEST(GatewayCore, SingularityApproachedDeceleratesThenHalts) {
   q0[4] = deg(-25);
   Cell cell({"guards.joint_limits=false", "screw.deadline_ms=10000"}, q0);
   const auto arm = kinematics::rx90_model();
-  const auto mount = cell.core.parameters().camera_from_flange();
+  const auto mount = cell.core.parameters().calibrated_camera_from_flange();
   // Camera twist that joint 5 alone would produce at q0 (body frame of the camera).
   const Twist flange_twist = arm.jacobian_flange(q0).col(4) * 0.3;
   const Twist camera_twist = geometry::adjoint(mount) * flange_twist;  // V_c = Ad(c<-f) V_f

@@ -56,7 +56,7 @@ const GatewayParameters& validated(const GatewayParameters& p) {
 GatewayCore::GatewayCore(const GatewayParameters& params, const Clock& clock)
     : params_(validated(params)),
       clock_(clock),
-      mapper_(kinematics::rx90_model(), params_.camera_from_flange(), params_.dls_epsilon,
+      mapper_(kinematics::rx90_model(), params_.calibrated_camera_from_flange(), params_.dls_epsilon,
               params_.dls_lambda_max),
       guards_(guard_config(params_)),
       screw_(params_, mapper_),

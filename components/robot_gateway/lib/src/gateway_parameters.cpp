@@ -29,9 +29,9 @@ void GatewayParameters::declare(runtime::Parameters& p) {
             "refuse (not saturate) a screw whose linear speed exceeds this, m/s", Range{0, 10});
   p.declare("screw.refuse_angular", refuse_angular, 3.0,
             "refuse (not saturate) a screw whose angular speed exceeds this, rad/s", Range{0, 30});
-  p.declare("camera_from_flange.translation", camera_from_flange_translation, {0, 0.08, -0.05},
-            "eye-in-hand calibration: translation of camera_from_flange, m", 3, Range{-2, 2});
-  p.declare("camera_from_flange.rotation", camera_from_flange_rotation, {0, 0, 0},
+  p.declare("calibration.camera_from_flange.translation", camera_from_flange_translation, {0, 0.08, -0.05},
+            "eye-in-hand calibration (what the gateway believes, paper §2.6): translation of camera_from_flange, m", 3, Range{-2, 2});
+  p.declare("calibration.camera_from_flange.rotation", camera_from_flange_rotation, {0, 0, 0},
             "eye-in-hand calibration: rotation vector of camera_from_flange, rad", 3, Range{-4, 4});
   p.declare("limits.max_linear", max_linear, 0.25,
             "flange linear speed saturation (direction kept), m/s", Range{0.001, 2});
@@ -107,7 +107,7 @@ void GatewayParameters::validate() const {
   }
 }
 
-Eigen::Isometry3d GatewayParameters::camera_from_flange() const {
+Eigen::Isometry3d GatewayParameters::calibrated_camera_from_flange() const {
   const auto& t = camera_from_flange_translation;
   const auto& r = camera_from_flange_rotation;
   return geometry::from_translation_rotvec({t[0], t[1], t[2]}, {r[0], r[1], r[2]});

@@ -24,7 +24,7 @@ struct GatewayParameters {
   double deadline_ms = 0;                              // hold the last screw this long, then stop
   double refuse_linear = 0;                            // m/s: a screw faster than this is refused
   double refuse_angular = 0;                           // rad/s
-  std::vector<double> camera_from_flange_translation;  // m   (paper §2.6: a parameter)
+  std::vector<double> camera_from_flange_translation;  // m, calibration (paper §2.6)
   std::vector<double> camera_from_flange_rotation;     // rad, rotation vector
   // Motion limits
   double max_linear = 0;                      // m/s, Cartesian saturation of the flange twist
@@ -59,7 +59,7 @@ struct GatewayParameters {
   void declare(runtime::Parameters& params);
   void validate() const;  // cross-field checks; throws runtime::ConfigError
 
-  Eigen::Isometry3d camera_from_flange() const;
+  Eigen::Isometry3d calibrated_camera_from_flange() const;  // what the gateway believes
   kinematics::JointVector acceleration_limits() const;
   kinematics::JointVector stop_decelerations() const;
 };
