@@ -1,6 +1,7 @@
 // Normal equations (eqs. 9-11) + IRLS + update (eq. 12) on synthetic measurements.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "vigor/geometry/se3.hpp"
@@ -252,6 +253,45 @@ TEST(PoseSolver, FailsCleanlyOnTooFewOrDegenerateMeasurements) {
   const PoseSolution s = PoseSolver().solve(m, kTruth, camera);
   EXPECT_FALSE(s.valid);
   EXPECT_NE(s.failure.find("degenerate"), std::string::npos) << s.failure;
+}
+
+TEST(PoseSolver, SumsItsTermsSoTheSameEdgesTwiceHalveTheCovariance) {
+  const CameraModel camera(CameraIntrinsics{});
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.2);
+  const Eigen::Isometry3d start = perturbed(2.0, 1.0, 6);
+  auto measurements =
+      perfect_measurements(NodeSampler().sample(box_edges(), start, camera), camera);
+  for (auto& m : measurements) m.hypotheses[0].offset += noise(rng);
+  const PoseSolver solver;
+  const PoseSolution one = solver.solve(measurements, start, camera);
+  ASSERT_TRUE(one.valid) << one.failure;
+
+  // solve() is one edge term through the general entry.
+  const RobustWeighting weighting{solver.config().min_sigma_px, solver.config().tukey_c};
+  EdgeTerm<6> edges(measurements, weighting);
+  const std::array<MeasurementTerm<6>*, 1> single = {&edges};
+  const PoseSolution direct = solver.solve_terms<6>(single, start, camera);
+  ASSERT_TRUE(direct.valid) << direct.failure;
+  EXPECT_EQ(direct.camera_from_object.matrix(), one.camera_from_object.matrix());
+  EXPECT_EQ(direct.covariance, one.covariance);
+  EXPECT_EQ(edges.weights(), one.weights);
+
+  // A second term seeing the same edges (two identical cameras): the same pose, twice the
+  // information, so half the covariance (up to the degrees of freedom, (W - 6) / (W - 3)).
+  EdgeTerm<6> again(measurements, weighting);
+  const std::array<MeasurementTerm<6>*, 2> both = {&edges, &again};
+  const PoseSolution twice = solver.solve_terms<6>(both, start, camera);
+  ASSERT_TRUE(twice.valid) << twice.failure;
+  EXPECT_LT(geometry::se3_log(one.camera_from_object.inverse() * twice.camera_from_object).norm(),
+            1e-9);
+  EXPECT_NEAR(twice.weight_sum, 2 * one.weight_sum, 1e-9);
+  const double dof = (one.weight_sum - 6) / (one.weight_sum - 3);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(twice.covariance(i, i), 0.5 * dof * one.covariance(i, i),
+                1e-4 * one.covariance(i, i))
+        << i;
+  }
 }
 
 }  // namespace

@@ -7,6 +7,8 @@ vigor_add_library(vigor_edge_tracking
     src/edge_search.cpp
     src/motion_field.cpp
     src/robust_weights.cpp
+    src/edge_term.cpp
+    src/intrinsics_prior_term.cpp
     src/pose_solver.cpp
     src/intrinsics_filter.cpp
     src/polarity_memory.cpp

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vigor/tracking/motion_field.hpp>
 
 namespace vigor::tracking {
 
@@ -146,13 +147,10 @@ void NodeSampler::sample_segment(const ModelSegment& segment,
     node.direction_object = direction_object;
     Eigen::Vector3d p_cam;
     point_at((k + 0.5) / count, node.point_object, p_cam);
-    Eigen::Matrix<double, 2, 3> J;
+    Matrix23d J;
     if (!camera.project_with_jacobian(p_cam, node.pixel, J)) continue;
     if (!camera.in_image(node.pixel, config_.border_margin_px)) continue;
-    const Eigen::Vector2d tangent = J * direction_cam;
-    const double norm = tangent.norm();
-    if (!(norm > 1e-9 * direction_cam.norm())) continue;  // edge seen end-on
-    node.normal = Eigen::Vector2d(-tangent.y(), tangent.x()) / norm;
+    if (!projected_edge_normal(J, direction_cam, node.normal)) continue;  // seen end-on
     out.push_back(node);
   }
 }

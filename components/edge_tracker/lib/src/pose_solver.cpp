@@ -2,71 +2,12 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vigor/tracking/motion_field.hpp>
 
 namespace vigor::tracking {
-
-namespace {
-
-template <int N>
-using RowVector = Eigen::Matrix<double, 1, N>;
-
-// One measurement linearised at the current estimate: the row a = (L_1 . n, ..., L_6 . n) of
-// eqs. 7-8 (then the four intrinsics columns of §2.6 when N = 10), the residual d of the
-// hypothesis nearest the model edge, and which one that is. False if the node is unusable.
-template <int N>
-bool linearise(const Measurement& m, const Eigen::Isometry3d& camera_from_object,
-               const geometry::CameraModel& camera, RowVector<N>& a, double& residual,
-               int& chosen) {
-  if (m.hypotheses.empty()) return false;
-  const Eigen::Matrix3d& R = camera_from_object.linear();
-  Eigen::Vector2d pixel;
-  Eigen::Matrix<double, 2, 3> J;
-  if (!camera.project_with_jacobian(camera_from_object * m.node.point_object, pixel, J)) {
-    return false;
-  }
-  // The projected edge's normal at the current pose (tangent J R d turned by +90 deg).
-  const Eigen::Vector2d tangent = J * (R * m.node.direction_object);
-  const double norm = tangent.norm();
-  if (!(norm > 1e-12)) return false;
-  const Eigen::Vector2d normal = Eigen::Vector2d(-tangent.y(), tangent.x()) / norm;
-  // eq. 7: the generators move X by [I  -hat(X)] in the object frame, R times that in the
-  // camera's; eq. 8 (sign corrected) is J. n^T J R [I  -hat(X)] = [g, -g hat(X)] = [g, X x g]
-  // with g = n^T J R.
-  const Eigen::RowVector3d g = normal.transpose() * J * R;
-  a.template head<3>() = g;
-  a.template segment<3>(3) = m.node.point_object.cross(g.transpose()).transpose();
-  if constexpr (N == 10) {
-    // u = fx xd + skew yd + cx, v = fy yd + cy: d(u, v)/d(fx, fy, cx, cy) at the distorted
-    // normalised (xd, yd), skew and distortion held fixed.
-    const auto& k = camera.intrinsics();
-    const double yd = (pixel.y() - k.cy) / k.fy;
-    const double xd = (pixel.x() - k.cx - k.skew * yd) / k.fx;
-    a.template tail<4>() << normal.x() * xd, normal.y() * yd, normal.x(), normal.y();
-  }
-  // Hypothesis h found the image edge at m_h = p_0 + d_h n_0 (on the sampling-time normal);
-  // its distance to the model edge at the current pose, along that edge's normal.
-  chosen = -1;
-  double best = 0;
-  for (size_t h = 0; h < m.hypotheses.size(); ++h) {
-    const Eigen::Vector2d found = m.node.pixel + m.hypotheses[h].offset * m.node.normal;
-    const double d = normal.dot(found - pixel);
-    if (chosen < 0 || std::abs(d) < std::abs(best)) {
-      best = d;
-      chosen = static_cast<int>(h);
-    }
-  }
-  residual = best;
-  return true;
-}
-
-}  // namespace
-
-Eigen::Vector4d intrinsics_vector(const geometry::CameraIntrinsics& k) {
-  return {k.fx, k.fy, k.cx, k.cy};
-}
 
 PoseSolver::PoseSolver(PoseSolverConfig config) : config_(config) {
   if (config_.max_iterations < 1 || !(config_.min_sigma_px > 0) || !(config_.tukey_c > 0) ||
@@ -80,84 +21,73 @@ PoseSolution PoseSolver::solve(const std::vector<Measurement>& measurements,
                                const geometry::CameraModel& camera,
                                const IntrinsicsPrior* prior) const {
   if (!config_.estimate_intrinsics) {
-    return solve_fixed<6>(measurements, camera_from_object, camera, IntrinsicsPrior{});
+    return solve_edges<6>(measurements, camera_from_object, camera, IntrinsicsPrior{});
   }
-  if (prior) return solve_fixed<10>(measurements, camera_from_object, camera, *prior);
+  if (prior) return solve_edges<10>(measurements, camera_from_object, camera, *prior);
   IntrinsicsPrior configured;
   configured.mean = intrinsics_vector(config_.intrinsics_prior_mean ? *config_.intrinsics_prior_mean
                                                                     : camera.intrinsics());
   configured.information =
       Eigen::Matrix4d::Identity() / (config_.intrinsics_prior_px * config_.intrinsics_prior_px);
-  return solve_fixed<10>(measurements, camera_from_object, camera, configured);
+  return solve_edges<10>(measurements, camera_from_object, camera, configured);
 }
 
 template <int N>
-PoseSolution PoseSolver::solve_fixed(const std::vector<Measurement>& measurements,
+PoseSolution PoseSolver::solve_edges(const std::vector<Measurement>& measurements,
                                      const Eigen::Isometry3d& camera_from_object,
                                      const geometry::CameraModel& camera,
                                      const IntrinsicsPrior& prior) const {
+  EdgeTerm<N> edges(measurements, {config_.min_sigma_px, config_.tukey_c});
+  PoseSolution out;
+  if constexpr (N == 10) {
+    IntrinsicsPriorTerm intrinsics_prior(prior);
+    const std::array<MeasurementTerm<10>*, 2> terms = {&edges, &intrinsics_prior};
+    out = solve_terms<10>(terms, camera_from_object, camera);
+  } else {
+    const std::array<MeasurementTerm<6>*, 1> terms = {&edges};
+    out = solve_terms<6>(terms, camera_from_object, camera);
+  }
+  out.chosen = edges.chosen();
+  out.residuals = edges.residuals();
+  out.weights = edges.weights();
+  out.sigma_px = edges.robust_scale_px();
+  return out;
+}
+
+template <int N>
+PoseSolution PoseSolver::solve_terms(std::span<MeasurementTerm<N>* const> terms,
+                                     const Eigen::Isometry3d& camera_from_object,
+                                     const geometry::CameraModel& camera) const {
   using VectorN = Eigen::Matrix<double, N, 1>;
   using MatrixN = Eigen::Matrix<double, N, N>;
-  const size_t count = measurements.size();
   PoseSolution out;
   out.camera_from_object = camera_from_object;
   out.intrinsics = camera.intrinsics();
-  out.chosen.assign(count, -1);
-  out.residuals.assign(count, 0.0);
-  out.weights.assign(count, 0.0);
+  if (terms.empty()) {
+    out.failure = "no measurement terms";
+    return out;
+  }
   geometry::CameraModel current_camera = camera;
-  std::vector<RowVector<N>> rows(count);
-  std::vector<double> active;  // residuals of the usable measurements (scratch of the scale)
-  active.reserve(count);
 
   for (int iteration = 0;; ++iteration) {
-    active.clear();
-    for (size_t i = 0; i < count; ++i) {
-      out.chosen[i] = -1;
-      out.residuals[i] = 0.0;
-      if (linearise<N>(measurements[i], out.camera_from_object, current_camera, rows[i],
-                       out.residuals[i], out.chosen[i])) {
-        active.push_back(out.residuals[i]);
-      } else {
-        out.chosen[i] = -1;
-        out.residuals[i] = 0.0;
-      }
+    for (MeasurementTerm<N>* term : terms) {
+      if (!term->linearise(out.camera_from_object, current_camera, out.failure)) return out;
     }
-    if (static_cast<int>(active.size()) <= N) {
-      out.failure = "only " + std::to_string(active.size()) +
-                    " nodes with an edge found (need more than " + std::to_string(N) + ")";
-      return out;
+    const double sigma = terms.front()->robust_scale_px();
+    const double pixel_variance = sigma * sigma;
+    NormalEquations<N> measured;  // what this frame's measurements say
+    for (const MeasurementTerm<N>* term : terms) {
+      if (!term->is_prior()) term->add_to(measured, pixel_variance);
     }
-    // Robust weights (Tukey) from the current residuals.
-    out.sigma_px = robust_sigma_in_place(active, config_.min_sigma_px);
-    const double c = config_.tukey_c * out.sigma_px;
-    MatrixN C = MatrixN::Zero();
-    VectorN O = VectorN::Zero();
-    double weight_sum = 0, weighted_square_sum = 0;
-    for (size_t i = 0; i < count; ++i) {
-      if (out.chosen[i] < 0) {
-        out.weights[i] = 0.0;
-        continue;
-      }
-      const double r = out.residuals[i];
-      const double w = tukey_weight(r, c);
-      out.weights[i] = w;
-      C.noalias() += (w * rows[i].transpose()) * rows[i];  // eq. 10
-      O.noalias() += (w * r) * rows[i].transpose();        // eq. 9
-      weight_sum += w;
-      weighted_square_sum += w * r * r;
+    NormalEquations<N> all = measured;
+    for (const MeasurementTerm<N>* term : terms) {
+      if (term->is_prior()) term->add_to(all, pixel_variance);
     }
+    const double weight_sum = measured.weight_sum;
     out.weight_sum = weight_sum;
-    out.residual_rms_px = weight_sum > 0 ? std::sqrt(weighted_square_sum / weight_sum) : 0.0;
-    [[maybe_unused]] const MatrixN C_measured = C;
-    const double variance_scale = out.sigma_px * out.sigma_px;
-    if constexpr (N == 10) {
-      // MAP: + sigma^2 (k - k_prior)^T Lambda (k - k_prior) in the units of C (whose rows are
-      // unscaled pixels), linearised around the current k.
-      const Eigen::Vector4d offset = prior.mean - intrinsics_vector(out.intrinsics);
-      C.template bottomRightCorner<4, 4>() += variance_scale * prior.information;
-      O.template tail<4>() += variance_scale * (prior.information * offset);
-    }
+    out.residual_rms_px =
+        weight_sum > 0 ? std::sqrt(measured.weighted_square_sum / weight_sum) : 0.0;
+    const MatrixN& C = all.C;
 
     // Degenerate geometry (e.g. one straight edge) leaves C singular: test the scaled matrix.
     const VectorN scale = C.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
@@ -173,15 +103,16 @@ PoseSolution PoseSolver::solve_fixed(const std::vector<Measurement>& measurement
     // Final statistics: covariance = sigma^2 C^-1 (and the frame's intrinsics information).
     const auto finish = [&]() -> PoseSolution {
       const double dof = std::max(weight_sum - N, 1.0);
-      const double variance = weighted_square_sum / dof;
+      const double variance = measured.weighted_square_sum / dof;
       const MatrixN inverse = ldlt.solve(MatrixN::Identity());
       out.covariance = variance * inverse.template topLeftCorner<6, 6>();
       if constexpr (N == 10) {
+        const MatrixN& C_measured = measured.C;
         const Eigen::Matrix<double, 6, 6> pose_block = C_measured.template topLeftCorner<6, 6>();
         const Eigen::Matrix<double, 6, 4> cross = C_measured.template topRightCorner<6, 4>();
         const Eigen::Matrix4d schur = C_measured.template bottomRightCorner<4, 4>() -
                                       cross.transpose() * pose_block.ldlt().solve(cross);
-        out.intrinsics_information = schur / variance_scale;
+        out.intrinsics_information = schur / pixel_variance;
       }
       out.valid = out.covariance.allFinite() && out.intrinsics_information.allFinite() &&
                   geometry::is_finite(out.camera_from_object);
@@ -190,7 +121,7 @@ PoseSolution PoseSolver::solve_fixed(const std::vector<Measurement>& measurement
     };
     if (iteration == config_.max_iterations) return finish();
 
-    VectorN alpha = ldlt.solve(O);  // eq. 11
+    VectorN alpha = ldlt.solve(all.O);  // eq. 11
     if (!alpha.allFinite()) {
       out.failure = "normal equations gave a non-finite step";
       return out;
@@ -219,5 +150,12 @@ PoseSolution PoseSolver::solve_fixed(const std::vector<Measurement>& measurement
     }
   }
 }
+
+template PoseSolution PoseSolver::solve_terms<6>(std::span<MeasurementTerm<6>* const>,
+                                                 const Eigen::Isometry3d&,
+                                                 const geometry::CameraModel&) const;
+template PoseSolution PoseSolver::solve_terms<10>(std::span<MeasurementTerm<10>* const>,
+                                                  const Eigen::Isometry3d&,
+                                                  const geometry::CameraModel&) const;
 
 }  // namespace vigor::tracking

@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 #include <vigor/geometry/camera_model.hpp>
-#include <vigor/tracking/pose_solver.hpp>
+#include <vigor/tracking/intrinsics_prior_term.hpp>
 
 namespace vigor::tracking {
 

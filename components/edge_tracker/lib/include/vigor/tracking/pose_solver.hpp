@@ -1,36 +1,28 @@
 #pragma once
-// Step (d)-(e) of Fig. 3: the normal equations of eqs. 9-11 solved by iteratively reweighted least
-// squares, and the update of eq. 12, iterated (Gauss-Newton) within one frame.
-//
-// Per iteration k at pose E_k: for every node, its pixel p_k, its projected edge normal n_k and the
-// row a = (L_1 . n_k, ..., L_6 . n_k) (eqs. 7-8). Each hypothesis was found once, on the normal
-// n_0 from the node's pixel p_0 at the sampling pose, at m = p_0 + d n_0; its distance is
-// d_k = n_k . (m - p_k) (the paper's d, measured from the current model edge; at k = 0 it is d
-// itself). The hypothesis nearest the model edge is used. With Tukey weights w (c = 4.6851 sigma,
-// sigma = 1.4826 MAD, floored):
-//   O_i = sum w d_k a_i (eq. 9),  C_ij = sum w a_i a_j (eq. 10),  alpha = C^-1 O (eq. 11),
-//   E_{k+1} = E_k exp(sum_i alpha_i G_i) (eq. 12).
-// With intrinsics estimation on, four more columns (fx, fy, cx, cy; §2.6) join the system.
+// Step (d)-(e) of Fig. 3: the normal equations of eqs. 9-11 summed over measurement terms
+// (measurement_term.hpp: the edge nodes of a camera, edge_term.hpp; the intrinsics prior,
+// intrinsics_prior_term.hpp), solved by iteratively reweighted least squares (each term
+// re-weights its rows at every linearisation), and the update of eq. 12, iterated
+// (Gauss-Newton) within one frame:
+//   O = sum over terms (eq. 9),  C = sum over terms (eq. 10),  alpha = C^-1 O (eq. 11),
+//   E_{k+1} = E_k exp(sum_i alpha_i G_i) (eq. 12),
+// with four more parameters (fx, fy, cx, cy; §2.6) when intrinsics are estimated.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <vigor/geometry/camera_model.hpp>
 #include <vigor/geometry/se3.hpp>
-#include <vigor/tracking/edge_search.hpp>
+#include <vigor/tracking/edge_term.hpp>
+#include <vigor/tracking/intrinsics_prior_term.hpp>
+#include <vigor/tracking/measurement_term.hpp>
 #include <vigor/tracking/robust_weights.hpp>
-#include <vigor/tracking/tracking_node.hpp>
 
 namespace vigor::tracking {
-
-// A node and what the 1-D search found along its normal.
-struct Measurement {
-  TrackingNode node;
-  std::vector<EdgeHypothesis> hypotheses;
-};
 
 struct PoseSolverConfig {
   int max_iterations = 8;
@@ -50,13 +42,6 @@ struct PoseSolverConfig {
   double intrinsics_prior_px = 5.0;
   std::optional<geometry::CameraIntrinsics> intrinsics_prior_mean;
 };
-
-// A Gaussian prior on (fx, fy, cx, cy): its mean and information (inverse covariance, 1/px^2).
-struct IntrinsicsPrior {
-  Eigen::Vector4d mean = Eigen::Vector4d::Zero();
-  Eigen::Matrix4d information = Eigen::Matrix4d::Zero();
-};
-Eigen::Vector4d intrinsics_vector(const geometry::CameraIntrinsics& k);  // (fx, fy, cx, cy)
 
 // The statistics (covariance, weights, residuals, sigma) are those of the last linearisation: at
 // the returned pose after max_iterations, or just before the final step when it converged (a
@@ -87,23 +72,39 @@ class PoseSolver {
  public:
   explicit PoseSolver(PoseSolverConfig config = {});
 
-  // `camera` is the starting point of the intrinsics too when they are estimated; `prior`, if
-  // given, replaces the configured one.
+  // The edge nodes of one camera (and the intrinsics prior when they are estimated). `camera` is
+  // the starting point of the intrinsics too when they are estimated; `prior`, if given,
+  // replaces the configured one.
   PoseSolution solve(const std::vector<Measurement>& measurements,
                      const Eigen::Isometry3d& camera_from_object,
                      const geometry::CameraModel& camera,
                      const IntrinsicsPrior* prior = nullptr) const;
 
+  // Any terms (N = 6: the pose; N = 10: the pose and the intrinsics of `camera`). The first one
+  // is the reference camera's image term, whose robust scale sets the units. Fills everything
+  // but the per-measurement statistics (chosen, residuals, weights) and sigma_px, which are the
+  // terms' own.
+  template <int N>
+  PoseSolution solve_terms(std::span<MeasurementTerm<N>* const> terms,
+                           const Eigen::Isometry3d& camera_from_object,
+                           const geometry::CameraModel& camera) const;
+
   const PoseSolverConfig& config() const { return config_; }
 
  private:
   template <int N>
-  PoseSolution solve_fixed(const std::vector<Measurement>& measurements,
+  PoseSolution solve_edges(const std::vector<Measurement>& measurements,
                            const Eigen::Isometry3d& camera_from_object,
-                           const geometry::CameraModel& camera,
-                           const IntrinsicsPrior& prior) const;
+                           const geometry::CameraModel& camera, const IntrinsicsPrior& prior) const;
 
   PoseSolverConfig config_;
 };
+
+extern template PoseSolution PoseSolver::solve_terms<6>(std::span<MeasurementTerm<6>* const>,
+                                                        const Eigen::Isometry3d&,
+                                                        const geometry::CameraModel&) const;
+extern template PoseSolution PoseSolver::solve_terms<10>(std::span<MeasurementTerm<10>* const>,
+                                                         const Eigen::Isometry3d&,
+                                                         const geometry::CameraModel&) const;
 
 }  // namespace vigor::tracking
