@@ -4,4 +4,4 @@ add_subdirectory(lib)
 vigor_add_executable(vigor-camera-probe SOURCES probe/main.cpp
   DEPS vigor_gige_capture vigor_parameters CLI11::CLI11 spdlog::spdlog)
 vigor_add_executable(camera_gige SOURCES main.cpp
-  DEPS vigor_gige_capture vigor_msg_convert vigor_geometry vigor_runtime spdlog::spdlog)
+  DEPS vigor_gige_capture vigor_camera_publisher vigor_geometry vigor_runtime spdlog::spdlog)

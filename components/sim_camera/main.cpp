@@ -1,20 +1,18 @@
 // sim_camera: the eye-in-hand camera of the simulated cell. Renders the part from the latest
 // robot/joint_state at exposure time (FK -> flange -> camera, vigor_cell_view), stamps the frame
-// with the exposure time and publishes it latency_ms later on camera/<id>/frame (loaned),
-// camera/<id>/image (compact, only while someone listens) and camera/<id>/info (latched).
+// with the exposure time and publishes it latency_ms later through the CameraPublisher
+// (camera/<id>/frame, /image, /info).
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <cstring>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
-#include "vigor/convert/convert.hpp"
+#include "vigor/camera_publisher/camera_publisher.hpp"
 #include "vigor/runtime/component.hpp"
-#include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 #include "vigor/sim/delay_line.hpp"
@@ -34,7 +32,8 @@ struct SimCameraConfig {
     view.declare(p);
     p.declare("camera_id", camera_id, "cam0",
               "<id> of the topics camera/<id>/frame, camera/<id>/image, camera/<id>/info");
-    p.declare("frame_id", frame_id, "camera", "frame id of the images (the camera's optical frame)");
+    p.declare("frame_id", frame_id, "camera",
+              "frame id of the images (the camera's optical frame)");
     p.declare("topics.joint_state", joint_state_topic, "robot/joint_state",
               "JointState input: 6 arm joints, then the turntable (by name 'turntable', else 7th)");
     p.declare("rate_hz", rate_hz, 25.0, "frame rate (exposures per second)", {1.0, 100.0});
@@ -48,16 +47,23 @@ struct SimCameraConfig {
   }
 };
 
-template <size_t N>
-void copy_string(std::array<char, N>& to, const std::string& from) {
-  to.fill('\0');
-  std::memcpy(to.data(), from.data(), std::min(from.size(), N - 1));
-}
-
 struct Exposure {
   int64_t stamp_ns = 0;
-  cv::Mat image;
+  cv::Mat image;  // mono8, continuous
 };
+
+camera_publisher::PixelView pixels_of(const cv::Mat& mono8) {
+  if (mono8.type() != CV_8UC1 || !mono8.isContinuous()) {
+    throw std::logic_error("sim_camera: the rendered image is not a continuous mono8 image");
+  }
+  const auto step = static_cast<uint32_t>(mono8.cols);
+  return {mono8.data,
+          static_cast<size_t>(step) * static_cast<size_t>(mono8.rows),
+          static_cast<uint32_t>(mono8.cols),
+          static_cast<uint32_t>(mono8.rows),
+          step,
+          "mono8"};
+}
 
 class SimCamera {
  public:
@@ -67,13 +73,10 @@ class SimCamera {
         view_(EyeInHandView::from_config(config.view)),
         period_(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz))),
         latency_(std::chrono::nanoseconds(static_cast<int64_t>(config.latency_ms * 1e6))),
-        frame_pub_(ctx.participant(), topic("frame"), runtime::QosKind::kImageFrame),
-        image_pub_(ctx.participant(), topic("image"), runtime::QosKind::kImage),
-        info_pub_(ctx.participant(), topic("info"), runtime::QosKind::kLatched),
-        joint_sub_(ctx.participant(), config.joint_state_topic, runtime::QosKind::kState,
-                   [this](const msg::JointState& m, const runtime::SampleMeta&) {
-                     on_joint_state(m);
-                   }),
+        camera_(ctx.participant(), config.camera_id, config.frame_id),
+        joint_sub_(
+            ctx.participant(), config.joint_state_topic, runtime::QosKind::kState,
+            [this](const msg::JointState& m, const runtime::SampleMeta&) { on_joint_state(m); }),
         delay_line_([this](Exposure& e) {
           try {
             publish(e);
@@ -81,7 +84,7 @@ class SimCamera {
             spdlog::error("sim_camera: publishing failed: {}", ex.what());
           }
         }) {
-    publish_info();
+    camera_.publish_info(view_.camera().intrinsics());
     ctx.health().set(msg::HEALTH_WARNING, "waiting for " + config.joint_state_topic);
     last_report_ = Clock::now();
     render_thread_ = std::thread([this] { render_loop(); });
@@ -104,15 +107,6 @@ class SimCamera {
   SimCamera& operator=(const SimCamera&) = delete;
 
  private:
-  std::string topic(const char* leaf) const { return "camera/" + config_.camera_id + "/" + leaf; }
-
-  void publish_info() {
-    msg::CameraInfo info = convert::to_camera_info(view_.camera().intrinsics());
-    info.header().stamp_ns(runtime::now_ns());
-    info.header().frame_id(config_.frame_id);
-    info_pub_.publish(info);
-  }
-
   void on_joint_state(const msg::JointState& m) {
     std::vector<std::string> names;
     names.reserve(m.name().size());
@@ -163,8 +157,11 @@ class SimCamera {
     // Stamp first: publishing at exposed + latency is then never less than latency after it.
     e.stamp_ns = runtime::now_ns();
     const auto exposed = Clock::now();
-    e.image = view_.render(joints->q, joints->turntable_angle.value_or(config_.view.turntable_angle));
-    const double render_ms = std::chrono::duration<double, std::milli>(Clock::now() - exposed).count();
+    e.image =
+        view_.render(joints->q, joints->turntable_angle.value_or(config_.view.turntable_angle));
+    if (!e.image.isContinuous()) e.image = e.image.clone();
+    const double render_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - exposed).count();
     {
       std::lock_guard lock(stats_mutex_);
       render_ms_sum_ += render_ms;
@@ -174,34 +171,14 @@ class SimCamera {
   }
 
   // On the delay line's thread, latency_ after the exposure.
-  void publish(Exposure& e) {
-    const uint64_t seq = ++seq_;
-    if (msg::ImageFrame* frame = frame_pub_.loan()) {
-      frame->stamp_ns(e.stamp_ns);
-      frame->seq(seq);
-      copy_string(frame->frame_id(), config_.frame_id);
-      frame->is_bigendian(0);
-      convert::fill_image_frame(*frame, e.image, "mono8");
-      frame_pub_.publish_loan(frame);
-    } else {
-      ++no_loan_;
-    }
-    if (image_pub_.matched() > 0) {
-      image_.header().stamp_ns(e.stamp_ns);
-      image_.header().seq(seq);
-      image_.header().frame_id(config_.frame_id);
-      image_.is_bigendian(0);
-      convert::fill_image(image_, e.image, "mono8");
-      image_pub_.publish(image_);
-    }
-    ++published_;
-  }
+  void publish(Exposure& e) { camera_.publish(e.stamp_ns, pixels_of(e.image)); }
 
   void report() {
     const auto now = Clock::now();
     const double dt = std::chrono::duration<double>(now - last_report_).count();
     last_report_ = now;
-    const uint64_t published = published_.load();
+    // Every exposure handed to the camera publisher, whether a loan was free or not.
+    const uint64_t frames = camera_.counters().frames;
     double render_ms = 0;
     {
       std::lock_guard lock(stats_mutex_);
@@ -210,12 +187,11 @@ class SimCamera {
       rendered_ = 0;
     }
     auto& h = ctx_.health();
-    h.set_stat("fps", dt > 0 ? static_cast<double>(published - published_at_report_) / dt : 0.0);
+    h.set_stat("fps", dt > 0 ? static_cast<double>(frames - frames_at_report_) / dt : 0.0);
     h.set_stat("render_ms", render_ms);
-    h.set_stat("published", static_cast<double>(published));
-    h.set_stat("dropped_no_loan", static_cast<double>(no_loan_.load()));
+    camera_.report(h);
     h.set_stat("latency_ms", config_.latency_ms);
-    published_at_report_ = published;
+    frames_at_report_ = frames;
 
     bool have_joints = false;
     double age_ms = 0;
@@ -241,10 +217,7 @@ class SimCamera {
   const Clock::duration period_;
   const Clock::duration latency_;
 
-  runtime::Publisher<msg::ImageFrame> frame_pub_;
-  runtime::Publisher<msg::Image> image_pub_;
-  runtime::Publisher<msg::CameraInfo> info_pub_;
-  msg::Image image_;  // reused by publish(): its buffer keeps its capacity
+  camera_publisher::CameraPublisher camera_;  // the delay line's thread publishes, report() reads
 
   std::mutex joints_mutex_;
   std::optional<CellJoints> latest_;
@@ -254,8 +227,7 @@ class SimCamera {
   std::mutex stats_mutex_;
   double render_ms_sum_ = 0;
   uint64_t rendered_ = 0;
-  std::atomic<uint64_t> seq_{0}, published_{0}, no_loan_{0};
-  uint64_t published_at_report_ = 0;
+  uint64_t frames_at_report_ = 0;
   Clock::time_point last_report_;
 
   runtime::Subscriber<msg::JointState> joint_sub_;

@@ -172,24 +172,4 @@ void fill_image(msg::Image& m, const cv::Mat& image, const std::string& encoding
   for (int r = 0; r < image.rows; ++r) std::memcpy(m.data().data() + r * row, image.ptr(r), row);
 }
 
-void fill_image_frame(msg::ImageFrame& m, const cv::Mat& image, const std::string& encoding) {
-  const std::string enc = encoding_of(image, encoding);
-  const size_t row = image.cols * image.elemSize();
-  if (row * image.rows > m.data().size()) {
-    throw std::invalid_argument("fill_image_frame: " + std::to_string(row * image.rows) +
-                                " bytes do not fit the frame's " + std::to_string(m.data().size()));
-  }
-  std::memset(m.encoding().data(), 0, m.encoding().size());
-  std::memcpy(m.encoding().data(), enc.data(), std::min(enc.size(), m.encoding().size() - 1));
-  m.width(static_cast<uint32_t>(image.cols));
-  m.height(static_cast<uint32_t>(image.rows));
-  m.step(static_cast<uint32_t>(row));
-  m.data_size(static_cast<uint32_t>(row * image.rows));
-  if (image.isContinuous()) {
-    std::memcpy(m.data().data(), image.data, row * image.rows);
-  } else {
-    for (int r = 0; r < image.rows; ++r) std::memcpy(m.data().data() + r * row, image.ptr(r), row);
-  }
-}
-
 }  // namespace vigor::convert

@@ -32,7 +32,5 @@ cv::Mat view_of(const msg::Image& m);
 cv::Mat view_of(const msg::ImageFrame& m);
 // Fills an image message from a Mat (copy), encoding from its type unless given.
 void fill_image(msg::Image& m, const cv::Mat& image, const std::string& encoding = "");
-// Fills a plain frame in place (a loan) from a Mat; throws if it does not fit.
-void fill_image_frame(msg::ImageFrame& m, const cv::Mat& image, const std::string& encoding = "");
 
 }  // namespace vigor::convert
