@@ -194,8 +194,14 @@ class RobotGateway {
     std::vector<double> q(j.position.data(), j.position.data() + 6);
     q.push_back(j.turntable_angle);
     js.position(q);
-    js.velocity(std::vector<double>(j.velocity.data(), j.velocity.data() + 6));
-    js.commanded_velocity(std::vector<double>(j.commanded.data(), j.commanded.data() + 6));
+    // One entry per name in every array. The turntable's velocity is 0: the controller link
+    // reports only its angle, and it is stepped to angles, never commanded a velocity.
+    std::vector<double> v(j.velocity.data(), j.velocity.data() + 6);
+    v.push_back(0.0);
+    js.velocity(v);
+    std::vector<double> commanded(j.commanded.data(), j.commanded.data() + 6);
+    commanded.push_back(0.0);
+    js.commanded_velocity(commanded);
     joint_pub_.publish(js);
     bool changed = false;
     {

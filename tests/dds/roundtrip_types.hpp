@@ -98,10 +98,11 @@ inline vigor::msg::JointState sample_joint_state() {
   vigor::msg::JointState m;
   fill(m.header(), 6);
   m.cycle_index(987654321);
-  m.name({"j1", "j2", "j3", "j4", "j5", "j6"});
-  m.position({0.1, 0.2, 0.3, 0.4, 0.5, 0.6});
-  m.velocity({-0.1, -0.2, -0.3, -0.4, -0.5, -0.6});
-  m.commanded_velocity({1, 2, 3, 4, 5, 6});
+  // As robot_gateway publishes it: the arm, then the turntable, one entry per name everywhere.
+  m.name({"j1", "j2", "j3", "j4", "j5", "j6", "turntable"});
+  m.position({0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7});
+  m.velocity({-0.1, -0.2, -0.3, -0.4, -0.5, -0.6, 0.0});
+  m.commanded_velocity({1, 2, 3, 4, 5, 6, 0});
   return m;
 }
 
