@@ -8,7 +8,9 @@ vigor_add_library(vigor_bag_core
 vigor_add_executable(vigor-bag SOURCES src/bag_main.cpp DEPS vigor_bag_core)
 
 # No DDS entities: topic selection, splitting files, the command policy, QoS metadata, the
-# snapshot ring and its fault trigger, the lockstep bookkeeping.
+# snapshot ring and its fault trigger, the lockstep bookkeeping. Our own types (RobotStatus,
+# OperatorCommand) are decoded with their generated code; idl_reflect only reads a recording's
+# images by the schema it stores.
 vigor_add_library(vigor_record_core
   SOURCES src/topic_filter.cpp src/split_writer.cpp src/command_policy.cpp src/qos_metadata.cpp
           src/snapshot_ring.cpp src/fault_trigger.cpp src/lockstep.cpp
@@ -19,7 +21,7 @@ vigor_add_library(vigor_record_core
 vigor_add_library(vigor_record_dds
   SOURCES src/recorder.cpp src/player.cpp
   PUBLIC_DEPS vigor_record_core vigor_dds_raw vigor_mcap
-  DEPS vigor_idl_reflect vigor_msgs spdlog::spdlog
+  DEPS vigor_msgs spdlog::spdlog
 )
 vigor_add_executable(vigor-record SOURCES src/record_main.cpp
   DEPS vigor_record_dds vigor_runtime CLI11::CLI11 spdlog::spdlog)

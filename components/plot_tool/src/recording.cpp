@@ -1,13 +1,10 @@
 #include "vigor/plot/recording.hpp"
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
-#include <fastcdr/exceptions/Exception.h>
-
 #include <algorithm>
 #include <stdexcept>
 #include <vigor/convert/convert.hpp>
 #include <vigor/mcap/reader.hpp>
+#include <vigor_msgs/from_cdr.hpp>
 
 #include "vigor/runtime/msg_types.hpp"
 
@@ -22,24 +19,6 @@ constexpr const char* kScrewType = "vigor::msg::VelocityScrew";
 constexpr const char* kHealthType = "vigor::msg::Health";
 constexpr const char* kImagePointsType = "vigor::msg::ImagePoints";
 constexpr const char* kCameraInfoType = "vigor::msg::CameraInfo";
-
-// A `cdr` payload (encapsulation header first) into a generated type, as Fast DDS's
-// PubSubType::deserialize does. False if the bytes do not hold a `Msg`.
-template <class Msg>
-bool decode(mcap::ByteView data, Msg& out) {
-  // Fast CDR reads only; the cast is for its constructor's signature.
-  eprosima::fastcdr::FastBuffer buffer(
-      const_cast<char*>(reinterpret_cast<const char*>(data.data())), data.size());
-  eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
-                             eprosima::fastcdr::Cdr::DDS_CDR);
-  try {
-    cdr.read_encapsulation();
-    out.deserialize(cdr);
-    return true;
-  } catch (const eprosima::fastcdr::exception::Exception&) {
-    return false;
-  }
-}
 
 TrackingState state_of(msg::TrackingStatus s) {
   switch (s) {
@@ -131,7 +110,7 @@ class Decoder {
 
   bool joint_state(mcap::ByteView data, double t) {
     msg::JointState m;
-    if (!decode(data, m)) return false;
+    if (!msg::from_cdr(data, m)) return false;
     if (r_.joint_names.empty()) {
       for (const auto& n : m.name()) r_.joint_names.push_back(n.to_string());
     }
@@ -141,7 +120,7 @@ class Decoder {
 
   bool status(mcap::ByteView data, double t) {
     msg::RobotStatus m;
-    if (!decode(data, m)) return false;
+    if (!msg::from_cdr(data, m)) return false;
     r_.statuses.push_back(
         {t, static_cast<int>(m.mode()), m.stop_reason().to_string(), m.fault_code()});
     return true;
@@ -149,7 +128,7 @@ class Decoder {
 
   bool pose(mcap::ByteView data, double t) {
     msg::TrackedPose m;
-    if (!decode(data, m)) return false;
+    if (!msg::from_cdr(data, m)) return false;
     PoseSample s;
     s.t = t;
     s.stamp_ns = m.header().stamp_ns();
@@ -167,7 +146,7 @@ class Decoder {
 
   bool screw(mcap::ByteView data, double t) {
     msg::VelocityScrew m;
-    if (!decode(data, m)) return false;
+    if (!msg::from_cdr(data, m)) return false;
     ScrewSample s;
     s.t = t;
     s.stamp_ns = m.header().stamp_ns();
@@ -180,7 +159,7 @@ class Decoder {
 
   bool health(mcap::ByteView data, double t) {
     msg::Health m;
-    if (!decode(data, m)) return false;
+    if (!msg::from_cdr(data, m)) return false;
     std::optional<double> mm, deg;
     for (const auto& kv : m.stats()) {
       const std::string key = kv.key().to_string();
@@ -193,7 +172,7 @@ class Decoder {
 
   bool points(const std::string& topic, mcap::ByteView data, double t) {
     msg::ImagePoints m;
-    if (!decode(data, m)) return false;
+    if (!msg::from_cdr(data, m)) return false;
     auto stream = std::find_if(r_.points.begin(), r_.points.end(),
                                [&](const PointsStream& s) { return s.topic == topic; });
     if (stream == r_.points.end()) {
@@ -214,7 +193,7 @@ class Decoder {
 
   bool camera_info(const std::string& topic, mcap::ByteView data) {
     msg::CameraInfo m;
-    if (!decode(data, m)) return false;
+    if (!msg::from_cdr(data, m)) return false;
     r_.image_sizes[camera_of_info_topic(topic)] = {m.width(), m.height()};
     return true;
   }

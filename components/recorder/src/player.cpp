@@ -1,10 +1,12 @@
 #include "vigor/recorder/player.hpp"
 
 #include <spdlog/spdlog.h>
+#include <vigor_msgs/TrackedPose.h>
 
 #include <memory>
 #include <thread>
 #include <vigor/mcap/reader.hpp>
+#include <vigor_msgs/from_cdr.hpp>
 #include <vigor_msgs/idl_schemas.hpp>
 
 #include "vigor/raw/raw_publisher.hpp"
@@ -176,8 +178,6 @@ PlayReport play(const PlayOptions& options, const std::function<bool()>& stop) {
     if (image_seq.empty()) {
       spdlog::warn("--lockstep: no image topic (Image, ImageFrame) selected; playing untimed");
     }
-    auto answer_seq = std::make_shared<SequenceField>(
-        kTrackedPoseType, msg::idl_schemas().at(kTrackedPoseType), "image_seq");
     // Discovered, the reader takes the tracker's QoS; otherwise best effort matches any writer.
     auto topic = graph.wait_for_writer(
         options.lockstep_answer_topic,
@@ -191,8 +191,9 @@ PlayReport play(const PlayOptions& options, const std::function<bool()>& stop) {
     answer_options.history_depth = 64;
     answer_reader = std::make_unique<raw::RawSubscriber>(
         graph.participant(), *topic,
-        [&answers, answer_seq](std::span<const std::uint8_t> payload, const raw::RawSampleInfo&) {
-          if (const auto seq = answer_seq->read(payload)) answers.answered(*seq);
+        [&answers](std::span<const std::uint8_t> payload, const raw::RawSampleInfo&) {
+          msg::TrackedPose pose;
+          if (msg::from_cdr(payload, pose)) answers.answered(pose.image_seq());
         },
         answer_options);
     spdlog::info("lockstep: each image waits for an answer on {} (timeout {} ms)",

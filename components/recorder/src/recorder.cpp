@@ -2,12 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <stdexcept>
 #include <vigor/mcap/errors.hpp>
 #include <vigor_msgs/idl_schemas.hpp>
 
 #include "vigor/recorder/qos_metadata.hpp"
 #include "vigor/recorder/record_metadata.hpp"
-#include "vigor/reflect/decode.hpp"
 
 namespace vigor::recorder {
 
@@ -155,7 +155,7 @@ void Recorder::on_sample(Subscription* sub, std::span<const std::uint8_t> payloa
     if (sub->fault) {
       try {
         fault = sub->fault->update(payload);
-      } catch (const reflect::DecodeError& e) {
+      } catch (const std::invalid_argument& e) {
         spdlog::warn("{}: cannot read the robot status for the fault trigger: {}", sub->topic,
                      e.what());
       }
@@ -163,7 +163,7 @@ void Recorder::on_sample(Subscription* sub, std::span<const std::uint8_t> payloa
     if (sub->command) {
       try {
         requested = sub->command->update(payload);
-      } catch (const reflect::DecodeError& e) {
+      } catch (const std::invalid_argument& e) {
         spdlog::warn("{}: cannot read the operator command: {}", sub->topic, e.what());
       }
     }

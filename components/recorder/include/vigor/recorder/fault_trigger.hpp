@@ -5,10 +5,10 @@
 // entry into ROBOT_FAULT. The first sample seen is the baseline: a cell that was already stopped
 // when the recorder started does not trigger. No DDS.
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 
 namespace vigor::recorder {
 
@@ -16,23 +16,16 @@ inline constexpr const char* kRobotStatusType = "vigor::msg::RobotStatus";
 
 class FaultTrigger {
  public:
-  FaultTrigger();  // the RobotStatus type from the project's IDL (vigor::msg::idl_schemas())
-  ~FaultTrigger();
-  FaultTrigger(FaultTrigger&&) noexcept;
-  FaultTrigger& operator=(FaultTrigger&&) noexcept;
-
   // Why this sample is a new fault ("stop reason 'watchdog'", "fault code 17", "mode
-  // ROBOT_FAULT"), or nullopt. A payload that does not decode throws reflect::DecodeError.
+  // ROBOT_FAULT"), or nullopt. A payload that is not a RobotStatus throws std::invalid_argument.
   std::optional<std::string> update(std::span<const std::uint8_t> payload);
 
  private:
-  struct Fields;
   struct State {
     std::string stop_reason;
     std::uint64_t fault_code = 0;
-    std::string mode;
+    bool in_fault_mode = false;
   };
-  std::unique_ptr<Fields> fields_;
   std::optional<State> last_;
 };
 
@@ -42,17 +35,13 @@ inline constexpr const char* kOperatorCommandType = "vigor::msg::OperatorCommand
 // snapshot`) addressed to every component or to this recorder's name. No DDS.
 class SnapshotCommandTrigger {
  public:
-  explicit SnapshotCommandTrigger(std::string own_name);
-  ~SnapshotCommandTrigger();
-  SnapshotCommandTrigger(SnapshotCommandTrigger&&) noexcept;
-  SnapshotCommandTrigger& operator=(SnapshotCommandTrigger&&) noexcept;
+  explicit SnapshotCommandTrigger(std::string own_name) : own_name_(std::move(own_name)) {}
 
-  // The request's reason ("snapshot from vigor op: <text>"), or nullopt for other commands.
+  // The request's reason ("snapshot from vigor op: <text>"), or nullopt for other commands. A
+  // payload that is not an OperatorCommand throws std::invalid_argument.
   std::optional<std::string> update(std::span<const std::uint8_t> payload);
 
  private:
-  struct Fields;
-  std::unique_ptr<Fields> fields_;
   std::string own_name_;
 };
 

@@ -20,7 +20,9 @@ namespace vigor::recorder {
 inline constexpr const char* kDefaultLockstepAnswerTopic = "tracker/pose";
 inline constexpr const char* kTrackedPoseType = "vigor::msg::TrackedPose";
 
-// One unsigned integer field of a message, read from raw CDR payloads by its path.
+// One unsigned integer field of a message, read from raw CDR payloads by its path. The player
+// reads the recorded images' sequence numbers this way, with the schema the recording stores:
+// it walks to the one field, where the generated type would copy the whole (up to 10 MB) image.
 class SequenceField {
  public:
   // The type `type_name` parsed from `idl_text`; throws reflect::IdlError / PathError.
