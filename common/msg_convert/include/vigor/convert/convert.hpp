@@ -1,5 +1,5 @@
 #pragma once
-// Conversions at the edge of a component (STYLE.md §5): messages in, Eigen/OpenCV inside.
+// Conversions at the edge of a component: messages in, Eigen/OpenCV inside.
 // Every conversion from a message validates it: a sample from outside may carry NaN or nonsense.
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>

@@ -1,7 +1,7 @@
 #pragma once
-// The runtime every component's main.cpp uses (STYLE.md §3): parse the command line, declare and
-// load the parameters, create the participant and the heartbeat, build the component, run its
-// timers on the main thread until SIGINT/SIGTERM, tear down, exit 0.
+// The runtime every component's main.cpp uses, so that every main is short and alike: parse the
+// command line, declare and load the parameters, create the participant and the heartbeat, build
+// the component, run its timers on the main thread until SIGINT/SIGTERM, tear down, exit 0.
 //
 //   struct MyConfig { double rate_hz; void declare(vigor::runtime::Parameters& p); };
 //   class MyComponent { public: MyComponent(vigor::runtime::Context&, const MyConfig&); };

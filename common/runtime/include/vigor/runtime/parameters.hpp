@@ -1,7 +1,7 @@
 #pragma once
-// A component's parameters, declared in one place with default, description and allowed range
-// (STYLE.md §2), then filled from a YAML file and `--set key=value` overrides. Every error names
-// the file, the line and the key, and says what was expected. Unknown keys are errors.
+// A component's parameters, each declared once with default, description and allowed range,
+// then filled from a YAML file and `--set key=value` overrides. Every error names the file, the
+// line and the key, and says what was expected. Unknown keys are errors.
 
 #include <functional>
 #include <optional>

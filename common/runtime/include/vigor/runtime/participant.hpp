@@ -1,6 +1,7 @@
 #pragma once
-// One DDS participant per process with one publisher and one subscriber (STYLE.md §4): creation
-// order, null checks and teardown (delete_contained_entities) in one place.
+// One DDS participant per process with one publisher and one subscriber, the project's one RAII
+// layer over DDS: creation order, null checks and teardown (delete_contained_entities) in one
+// place.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>

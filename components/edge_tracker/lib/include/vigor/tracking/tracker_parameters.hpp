@@ -1,6 +1,6 @@
 #pragma once
 // Every tuning value of the tracker declared in one place (default, description, allowed range)
-// for the component's runtime::Parameters (STYLE.md §2): keys "<prefix>sampling.spacing_px" etc.
+// for the component's runtime::Parameters: keys "<prefix>sampling.spacing_px" etc.
 
 #include <string>
 
