@@ -28,14 +28,15 @@ vigor_add_executable(vigor_experiment
 # Renders a short sequence into a folder and runs build/bin/vigor-track on it as a process.
 vigor_add_gtest(vigor_test_track_cli
   SOURCES test_track_cli.cpp
-  DEPS vigor_experiment_scenes vigor_scene vigor_geometry ${OpenCV_LIBS}
+  DEPS vigor_experiment_scenes vigor_scene vigor_geometry vigor_process vigor_test_support
+       ${OpenCV_LIBS}
   LABELS integration TIMEOUT 300)
 add_dependencies(vigor_test_track_cli vigor-track)
 
 # Smoke run of the sequence experiment: correctness only (no timing).
 vigor_add_gtest(vigor_test_experiment_smoke
   SOURCES test_experiment_smoke.cpp
-  DEPS nlohmann_json::nlohmann_json
+  DEPS vigor_process vigor_test_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300)
 add_dependencies(vigor_test_experiment_smoke vigor_experiment)
 

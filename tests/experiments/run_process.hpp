@@ -1,10 +1,10 @@
 #pragma once
-// Runs a shell command line as a separate process (the multi-process tests, STYLE.md §8).
+// Runs a shell command line as a separate process (the multi-process tests).
 
-#include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <sys/wait.h>
+
+#include "vigor/test/run_command.hpp"
 
 namespace vigor::experiments {
 
@@ -14,14 +14,8 @@ struct ProcessResult {
 };
 
 inline ProcessResult run_process(const std::string& command) {
-  ProcessResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  const test::CommandResult run = test::run_shell(command);
+  return {run.exit_code(), run.output};
 }
 
 inline std::string bin_dir() {

@@ -6,7 +6,8 @@ vigor_add_gtest(test_gige_units
 
 add_library(vigor_gige_test_support STATIC support/fake_camera_process.cpp)
 target_include_directories(vigor_gige_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(vigor_gige_test_support PUBLIC vigor_gige_capture Threads::Threads)
+target_link_libraries(vigor_gige_test_support PUBLIC vigor_gige_capture vigor_process
+  vigor_test_support Threads::Threads)
 target_compile_options(vigor_gige_test_support PRIVATE ${VIGOR_WARNINGS})
 
 # Each test starts its own fake camera on 127.0.0.1: GVCP's port 3956 is fixed, so these run

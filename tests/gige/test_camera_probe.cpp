@@ -1,15 +1,15 @@
 // vigor-camera-probe as an integrator runs it: exit codes and what it prints.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "fake_camera_process.hpp"
+#include "vigor/test/run_command.hpp"
 
 namespace {
 
@@ -30,17 +30,16 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
+// stdout is collected by run_shell, stderr goes to a file: the tests tell the two apart.
 Run probe(const std::string& args) {
-  const std::string stem = testing::TempDir() + "vigor_probe_" + std::to_string(getpid());
-  const std::string out = stem + ".out";
-  const std::string err = stem + ".err";
-  const std::string command =
-      bin_path("vigor-camera-probe") + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(command.c_str());
+  const std::string err = testing::TempDir() + "vigor_probe_" + std::to_string(getpid()) + ".err";
+  const vigor::test::CommandResult run =
+      vigor::test::run_shell(bin_path("vigor-camera-probe") + " " + args + " 2>" + err);
   Run r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
+  r.exit_code = run.exit_code();
+  r.out = run.output;
   r.err = slurp(err);
+  std::remove(err.c_str());
   return r;
 }
 

@@ -63,6 +63,8 @@ std::filesystem::path write_recording(const ScratchDir& dir, bool close) {
   if (close) {
     write();
   } else {
+    // A bare fork, not a ChildProcess: the writer runs in this test's code and must die with
+    // its buffers unwritten.
     const pid_t child = ::fork();
     if (child == 0) write();
     int status = 0;

@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <vigor/mcap/reader.hpp>
@@ -13,6 +12,7 @@
 #include <vigor/mcap/writer.hpp>
 
 #include "test_support.hpp"
+#include "vigor/test/run_command.hpp"
 
 #ifndef VIGOR_MCAP_NPM_DIR
 #error "VIGOR_MCAP_NPM_DIR must name the folder the npm packages go to"
@@ -30,14 +30,8 @@ struct CommandResult {
 };
 
 CommandResult run(const std::string& command) {
-  CommandResult result{-1, {}};
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
-  result.status = ::pclose(pipe);
-  return result;
+  const auto result = ::vigor::test::run_shell(command);
+  return {result.exit_code(), result.output};
 }
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }

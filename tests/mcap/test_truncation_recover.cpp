@@ -163,6 +163,8 @@ TEST(Truncation, KilledWriterLeavesEveryClosedChunkReadable) {
   // The writer process dies without close(): nothing after the last closed chunk is written.
   ScratchDir dir;
   const auto path = dir / "killed.mcap";
+  // A bare fork, not a ChildProcess: the writer runs in this test's code and must die with its
+  // buffers unwritten.
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {

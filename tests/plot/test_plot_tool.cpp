@@ -18,6 +18,7 @@
 #include <vigor/servo/pose_servo_law.hpp>
 
 #include "synthetic_recording.hpp"
+#include "vigor/test/run_command.hpp"
 #include "vigor/test/test_env.hpp"
 
 namespace vigor::plot::test {
@@ -460,13 +461,9 @@ TEST_F(PlotTool, TheProgramIsWiredToTheCommand) {
   const fs::path out = dir_ / "program";
   const std::string command = vigor::test::bin("vigor-plot") + " '" + file_.string() + "' --out '" +
                               out.string() + "' --only latency 2>/dev/null";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
-    output.append(buffer, n);
-  EXPECT_EQ(::pclose(pipe), 0);
+  const vigor::test::CommandResult run = vigor::test::run_shell(command);
+  const std::string& output = run.output;
+  EXPECT_EQ(run.exit_code(), 0);
   EXPECT_NE(output.find("latency.png: 251 commands"), std::string::npos) << output;
   EXPECT_NE(output.find("p50 40.0 ms"), std::string::npos) << output;
   EXPECT_TRUE(fs::exists(out / "latency.png"));

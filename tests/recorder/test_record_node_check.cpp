@@ -4,13 +4,13 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "vigor/runtime/process.hpp"
+#include "vigor/test/run_command.hpp"
 #include "vigor/test/test_env.hpp"
 
 using vigor::runtime::ChildProcess;
@@ -21,17 +21,9 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string run(const std::string& command, int& status) {
-  std::string output;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    status = -1;
-    return output;
-  }
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  status = ::pclose(pipe);
-  return output;
+  const vigor::test::CommandResult result = vigor::test::run_shell(command);
+  status = result.exit_code();
+  return result.output;
 }
 
 }  // namespace

@@ -13,7 +13,7 @@ vigor_add_gtest(vigor_test_robot_sim_unit
   LABELS unit safety)
 vigor_add_gtest(vigor_test_robot_sim_tcp
   SOURCES test_robot_sim_tcp.cpp test_robot_sim_process.cpp
-  DEPS vigor_robot_sim Threads::Threads
+  DEPS vigor_robot_sim vigor_process vigor_test_support Threads::Threads
   LABELS integration safety
   TIMEOUT 120
   RUN_SERIAL)

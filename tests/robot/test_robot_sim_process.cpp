@@ -2,7 +2,6 @@
 // writes its CSV log and exits cleanly on SIGTERM.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -11,6 +10,10 @@
 #include <string>
 
 #include "sim_fixture.hpp"
+#include "vigor/runtime/process.hpp"
+#include "vigor/test/output_lines.hpp"
+#include "vigor/test/run_command.hpp"
+#include "vigor/test/test_env.hpp"
 
 namespace vigor::robot_sim {
 namespace {
@@ -26,90 +29,41 @@ std::string bin(const std::string& name) {
   return path.substr(0, path.find_last_of('/') + 1) + name;
 }
 
-// A child process whose stdout and stderr we read.
-class Child {
- public:
-  explicit Child(std::vector<std::string> args) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error("pipe");
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(fds[1], 1);
-      ::dup2(fds[1], 2);
-      ::close(fds[0]);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      _exit(127);
-    }
-    ::close(fds[1]);
-    out_ = fds[0];
-  }
-  ~Child() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    ::close(out_);
-  }
-  // Reads until `pattern` matches the output so far (or the child closes its output).
-  std::smatch wait_for(const std::regex& pattern) {
-    std::smatch m;
-    char buf[512];
-    while (!std::regex_search(text_, m, pattern)) {
-      const ssize_t n = ::read(out_, buf, sizeof buf);
-      if (n <= 0) break;
-      text_.append(buf, static_cast<size_t>(n));
-    }
-    std::regex_search(text_, m, pattern);
-    return m;
-  }
-  int terminate_and_wait(int sig) {
-    ::kill(pid_, sig);
-    return wait();
-  }
-  int wait() {
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  const std::string& text() {
-    char buf[512];
-    ssize_t n;
-    while ((n = ::read(out_, buf, sizeof buf)) > 0) text_.append(buf, static_cast<size_t>(n));
-    return text_;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  std::string text_;
-};
-
 TEST(RobotSimProcess, HelpExitsZero) {
-  Child c({bin("robot_sim"), "--help"});
-  EXPECT_EQ(c.wait(), 0);
-  EXPECT_NE(c.text().find("--initial-joints"), std::string::npos);
+  const auto c = test::run_command({bin("robot_sim"), "--help"});
+  EXPECT_EQ(c.exit_code(), 0);
+  EXPECT_NE(c.output.find("--initial-joints"), std::string::npos);
 }
 
 TEST(RobotSimProcess, RefusesABadParameterNamingIt) {
-  Child c({bin("robot_sim"), "--set", "watchdog.missed_cycles=0"});
-  EXPECT_EQ(c.wait(), 1);
-  EXPECT_NE(c.text().find("watchdog.missed_cycles: expected an integer in [1, 1000]"),
+  const auto c = test::run_command({bin("robot_sim"), "--set", "watchdog.missed_cycles=0"});
+  EXPECT_EQ(c.exit_code(), 1);
+  EXPECT_NE(c.output.find("watchdog.missed_cycles: expected an integer in [1, 1000]"),
             std::string::npos)
-      << c.text();
+      << c.output;
 }
 
 TEST(RobotSimProcess, ServesLogsAndStopsCleanlyOnSigterm) {
   const std::string csv =
       ::testing::TempDir() + "robot_sim_cycles_" + std::to_string(::getpid()) + ".csv";
   std::remove(csv.c_str());
-  Child c({bin("robot_sim"), "--set", "link.port=0", "--set", "log.csv=" + csv, "--initial-joints",
-           "0,-0.4,-1.9,0,-0.8,0"});
-  const auto m = c.wait_for(std::regex("listening on 127\\.0\\.0\\.1:([0-9]+)"));
-  ASSERT_FALSE(m.empty()) << c.text();
+  test::OutputLines out;
+  runtime::ChildProcess c(
+      runtime::ProcessSpec{{bin("robot_sim"), "--set", "link.port=0", "--set", "log.csv=" + csv,
+                            "--initial-joints", "0,-0.4,-1.9,0,-0.8,0"},
+                           {},
+                           out.sink(),
+                           {}});
+  const std::regex listening("listening on 127\\.0\\.0\\.1:([0-9]+)");
+  std::smatch m;
+  std::string text;
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        text = out.dump();
+        return std::regex_search(text, m, listening);
+      },
+      20s))
+      << out.dump();
   const auto port = static_cast<uint16_t>(std::stoi(m[1].str()));
   {
     testing::TestClient client(port);
@@ -122,7 +76,10 @@ TEST(RobotSimProcess, ServesLogsAndStopsCleanlyOnSigterm) {
       ASSERT_TRUE(s);
     }
   }
-  EXPECT_EQ(c.terminate_and_wait(SIGTERM), 0);
+  c.send_signal(SIGTERM);
+  const auto status = c.wait_for(20s);
+  ASSERT_TRUE(status.has_value()) << "robot_sim did not end on SIGTERM";
+  EXPECT_EQ(status->exited ? status->code : -1, 0) << status->describe();
   std::ifstream in(csv);
   ASSERT_TRUE(in) << csv;
   std::string header, line;

@@ -56,7 +56,7 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
     setpgid(0, 0);  // own process group: a terminal's Ctrl-C goes to the launcher only
     if (out_pipe[1] >= 0) {
       dup2(out_pipe[1], STDOUT_FILENO);
-      dup2(out_pipe[1], STDERR_FILENO);
+      if (spec.capture_stderr) dup2(out_pipe[1], STDERR_FILENO);
     }
     if (!spec.working_directory.empty() && chdir(spec.working_directory.c_str()) != 0) _exit(127);
     if (spec.realtime_priority > 0) {

@@ -1,27 +1,17 @@
 #include "fake_camera_process.hpp"
 
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <vector>
 
 namespace vigor::gige::testing {
 
 namespace {
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string find_program() {
   if (const char* chosen = std::getenv("VIGOR_FAKE_GV_CAMERA"); chosen && *chosen) return chosen;
@@ -58,68 +48,40 @@ FakeCameraProcess::FakeCameraProcess(FakeCameraOptions options)
         "UDP 127.0.0.1:3956 (GVCP) is already in use by another process: another fake camera "
         "or gige_sim is running");
   }
-  char log_template[] = "/tmp/vigor-fake-gv-camera-XXXXXX";
-  const int log_fd = mkstemp(log_template);
-  if (log_fd < 0) throw std::runtime_error("cannot create a log file in /tmp");
-  log_path_ = log_template;
-
-  std::vector<std::string> args = {program_, "-i", kAddress, "-s", options.serial};
+  runtime::ProcessSpec spec;
+  spec.argv = {program_, "-i", kAddress, "-s", options.serial};
   if (options.packet_loss_per_thousand > 0.0) {
-    args.push_back("-r");
-    args.push_back(std::to_string(options.packet_loss_per_thousand));
+    spec.argv.push_back("-r");
+    spec.argv.push_back(std::to_string(options.packet_loss_per_thousand));
   }
-  args.insert(args.end(), options.extra_args.begin(), options.extra_args.end());
-  pid_ = fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed");
-  if (pid_ == 0) {
-    dup2(log_fd, STDOUT_FILENO);
-    dup2(log_fd, STDERR_FILENO);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  close(log_fd);
+  spec.argv.insert(spec.argv.end(), options.extra_args.begin(), options.extra_args.end());
+  spec.on_line = output_->sink();
+  process_ = std::make_unique<runtime::ChildProcess>(std::move(spec));
 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (std::chrono::steady_clock::now() < deadline) {
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      throw std::runtime_error(program_ + " exited at start (status " + std::to_string(status) +
-                               "): " + read_file(log_path_));
+    if (const auto status = process_->poll()) {
+      process_.reset();
+      throw std::runtime_error(program_ + " exited at start (" + status->describe() +
+                               "): " + output_->dump());
     }
     if (gvcp_port_in_use()) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   kill();
   throw std::runtime_error(program_ +
-                           " did not bind 127.0.0.1:3956 within 10 s: " + read_file(log_path_));
+                           " did not bind 127.0.0.1:3956 within 10 s: " + output_->dump());
 }
 
 FakeCameraProcess::~FakeCameraProcess() {
-  if (pid_ > 0) {
-    ::kill(pid_, SIGTERM);
-    for (int i = 0; i < 100; ++i) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill();
-  }
-  if (!log_path_.empty()) unlink(log_path_.c_str());
+  if (process_) process_->stop(std::chrono::seconds(2));
 }
 
 void FakeCameraProcess::kill() {
-  if (pid_ <= 0) return;
-  ::kill(pid_, SIGKILL);
-  int status = 0;
-  waitpid(pid_, &status, 0);
-  pid_ = -1;
+  if (!process_) return;
+  process_->send_signal(SIGKILL);
+  process_->wait_for(std::chrono::seconds(5));
+  process_.reset();
 }
 
 }  // namespace vigor::gige::testing

@@ -3,10 +3,12 @@
 // arv-fake-gv-camera-0.8 (package aravis-tools), or the program named by $VIGOR_FAKE_GV_CAMERA.
 // GVCP's port 3956 is fixed, so one fake camera per address: the tests using this run serially.
 
-#include <sys/types.h>
-
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "vigor/runtime/process.hpp"
+#include "vigor/test/output_lines.hpp"
 
 namespace vigor::gige::testing {
 
@@ -36,15 +38,15 @@ class FakeCameraProcess {
 
   // SIGKILL, as a crash or a pulled cable would leave it: no goodbye on the control channel.
   void kill();
-  bool running() const { return pid_ > 0; }
+  bool running() const { return process_ != nullptr; }
   const std::string& program() const { return program_; }
 
   static constexpr const char* kAddress = "127.0.0.1";
 
  private:
-  pid_t pid_ = -1;
   std::string program_;
-  std::string log_path_;
+  std::unique_ptr<vigor::test::OutputLines> output_ = std::make_unique<vigor::test::OutputLines>();
+  std::unique_ptr<runtime::ChildProcess> process_;
 };
 
 // True while some process has UDP 127.0.0.1:3956 bound.

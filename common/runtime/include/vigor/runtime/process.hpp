@@ -26,6 +26,9 @@ struct ProcessSpec {
   // tens of milliseconds now and then. If the system refuses (no CAP_SYS_NICE, or an RT limit),
   // the child says so on its stderr and runs with normal scheduling.
   int realtime_priority = 0;
+  // With on_line set, false leaves the child's stderr on ours: on_line then sees stdout only,
+  // as for a program whose stdout is data (JSON results) and whose stderr is its log.
+  bool capture_stderr = true;
 };
 
 struct ExitStatus {
