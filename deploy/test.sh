@@ -2,6 +2,11 @@
 # The test command of the README: installs what is missing, builds, runs every test.
 # Usage: deploy/test.sh [ctest args...]   e.g. deploy/test.sh -L safety
 set -euo pipefail
+if [ "${1:-}" = --help ] || [ "${1:-}" = -h ]; then
+  echo "Usage: deploy/test.sh [ctest args...]   installs what is missing, builds, runs ctest in build/"
+  echo "  e.g. deploy/test.sh -L safety    deploy/test.sh -R launch"
+  exit 0
+fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"

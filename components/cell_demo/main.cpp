@@ -94,9 +94,10 @@ class Cell {
   runtime::Subscriber<msg::Health> health_;
 };
 
-// Waits until `done` holds; false on timeout or stop request.
+// Waits until `done` holds; false on timeout or stop request. The steps are logged at info, the
+// waits inside them at debug (`--log-level debug`).
 bool wait_until(const std::string& what, double timeout_s, const std::function<bool()>& done) {
-  spdlog::info("waiting: {}", what);
+  spdlog::debug("waiting: {}", what);
   const auto until = std::chrono::steady_clock::now() +
                      std::chrono::duration_cast<std::chrono::nanoseconds>(
                          std::chrono::duration<double>(timeout_s));
@@ -150,6 +151,7 @@ int main(int argc, char** argv) {
     Cell cell(participant);
     const auto arm = kinematics::rx90_model();
 
+    spdlog::info("step 1/4: wait for the cell: robot connected and disarmed, tracker TRACKING");
     if (!wait_until("robot connected and disarmed", 30, [&] {
           return cell.mode() == msg::ROBOT_DISARMED && cell.joints() && cell.command_readers() >= 3;
         }))
@@ -158,7 +160,7 @@ int main(int argc, char** argv) {
       return 1;
     // The tracker starts off the truth and refines over its first frames: teaching before it has
     // settled would store a biased target (seen as ~1 mm at the end). An operator waits too.
-    spdlog::info("letting the tracker settle for {} s", settle_s);
+    spdlog::info("the tracker is TRACKING; letting it settle for {} s", settle_s);
     if (runtime::StopSignal::wait_for(std::chrono::duration_cast<std::chrono::nanoseconds>(
             std::chrono::duration<double>(settle_s))))
       return 1;
@@ -168,7 +170,7 @@ int main(int argc, char** argv) {
     }
     const JointVector q_target = *cell.joints();
 
-    spdlog::info("step 1: teach by showing at the current pose");
+    spdlog::info("step 2/4: teach by showing: the current pose becomes the servo's target");
     cell.send(msg::OP_TEACH, "pose_servo");
     if (!wait_until("pose_servo has the target", 10, [&] { return cell.stat("pose_servo.has_target") == 1; }))
       return 1;
@@ -176,7 +178,7 @@ int main(int argc, char** argv) {
     JointVector q_start = q_target;
     for (int i = 0; i < 6; ++i) q_start(i) += offset_deg[i] * M_PI / 180.0;
     const auto away = difference(arm, q_target, q_start);
-    spdlog::info("step 2: move to the start, {:.1f} mm and {:.1f} deg from the target",
+    spdlog::info("step 3/4: move the robot away, {:.1f} mm and {:.1f} deg from the target",
                  away.translation_mm, away.rotation_deg);
     if (away.translation_mm < min_offset_mm || away.rotation_deg < min_offset_deg) {
       spdlog::error("the start is too close to the target (need {} mm and {} deg)", min_offset_mm,
@@ -191,7 +193,7 @@ int main(int argc, char** argv) {
                     [&] { return cell.stat("edge_tracker.tracking") == 1; }))
       return 1;
 
-    spdlog::info("step 3: arm and servo home");
+    spdlog::info("step 4/4: arm: the servo brings the camera back to the target");
     const auto t0 = std::chrono::steady_clock::now();
     cell.send(msg::OP_ARM, "robot_gateway");
     if (!wait_until("armed", 5, [&] { return cell.mode() == msg::ROBOT_ARMED; })) return 1;
@@ -218,9 +220,10 @@ int main(int argc, char** argv) {
               << ",\"final_error_deg\":" << final_error.rotation_deg << "}" << std::endl;
     const bool ok = converged && final_error.translation_mm <= tolerance_mm &&
                     final_error.rotation_deg <= tolerance_deg;
-    spdlog::info("{}: final error {:.3f} mm, {:.4f} deg after {:.1f} s (tolerance {} mm, {} deg)",
-                 ok ? "CONVERGED" : "FAILED", final_error.translation_mm, final_error.rotation_deg,
-                 seconds, tolerance_mm, tolerance_deg);
+    spdlog::info("{}: after {:.1f} s the flange is {:.3f} mm and {:.4f} deg from the taught pose "
+                 "(tolerance {} mm, {} deg)",
+                 ok ? "CONVERGED" : "FAILED", seconds, final_error.translation_mm,
+                 final_error.rotation_deg, tolerance_mm, tolerance_deg);
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());

@@ -2,11 +2,12 @@
 // `vigor NAME ...` runs the program `vigor-NAME` from the same folder (git-style), so each tool
 // stays a small program of its own (eCAL's tools are split the same way).
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
-
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -59,6 +60,20 @@ int launch_main(int argc, char** argv) {
       ->check(CLI::Range(0, 232));
   app.add_option("--dds-profiles", options.dds_profiles, "Fast DDS XML profiles for every process");
   app.add_option("--log-level", log_level, "Launcher log level")->capture_default_str();
+  app.add_option("--log-dir", options.log_dir,
+                 "Also write each process's output to DIR/NAME.log and the launcher's own log to "
+                 "DIR/launcher.log");
+  // One value per --show (comma-separated names), so that the launch files after it stay files.
+  app.add_option("--show", options.shown,
+                 "Print the output of these processes only (comma-separated names; default: "
+                 "every process)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all()
+      ->delimiter(',');
+  app.add_flag("--summary", options.summary,
+               "Print the launch's progress, one line per step, instead of the launcher's log "
+               "(warnings and errors still shown; the whole log goes to --log-dir)");
   CLI11_PARSE(app, argc, argv);
   vigor::runtime::setup_logging("launch", log_level);
   options.bin_dir = self_dir().string();
@@ -66,6 +81,21 @@ int launch_main(int argc, char** argv) {
     auto lf = vigor::launch::load_launch_file(files[0], options.bin_dir);
     for (size_t i = 1; i < files.size(); ++i) {
       vigor::launch::append(lf, vigor::launch::load_launch_file(files[i], options.bin_dir));
+    }
+    for (const auto& name : options.shown) {
+      if (std::none_of(lf.processes.begin(), lf.processes.end(),
+                       [&](const auto& p) { return p.name == name; })) {
+        throw vigor::runtime::ConfigError("--show: no process '" + name + "' in the launch");
+      }
+    }
+    auto& sinks = spdlog::default_logger()->sinks();
+    if (options.summary) sinks.front()->set_level(spdlog::level::warn);
+    if (!options.log_dir.empty()) {
+      fs::create_directories(options.log_dir);
+      auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(
+          (fs::path(options.log_dir) / "launcher.log").string());
+      file->set_pattern(vigor::runtime::kLogPattern);
+      sinks.push_back(file);
     }
     return vigor::launch::run_launch(lf, options);
   } catch (const vigor::runtime::ConfigError& e) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <mutex>
 #include <regex>
+#include <sstream>
 
 #include "vigor/runtime/process.hpp"
 #include "vigor/test/test_env.hpp"
@@ -20,14 +21,17 @@ struct LaunchRun {
   std::mutex mutex;
   std::vector<std::string> lines;
 
-  explicit LaunchRun(const std::string& launch_yaml) {
+  // `options` go before the file, as a user types them.
+  explicit LaunchRun(const std::string& launch_yaml, const std::vector<std::string>& options = {}) {
     const auto path = std::filesystem::temp_directory_path() /
                       ("launch_" + std::to_string(getpid()) + "_" +
                        std::to_string(counter()++) + ".yaml");
     std::ofstream(path) << launch_yaml;
+    std::vector<std::string> argv = {vigor::test::bin("vigor"), "launch"};
+    argv.insert(argv.end(), options.begin(), options.end());
+    argv.insert(argv.end(), {path.string(), "--domain", std::to_string(vigor::test::domain_id())});
     process = std::make_unique<ChildProcess>(ProcessSpec{
-        {vigor::test::bin("vigor"), "launch", path.string(), "--domain",
-         std::to_string(vigor::test::domain_id())},
+        std::move(argv),
         {},
         [this](const std::string& line) {
           std::lock_guard lock(mutex);
@@ -152,3 +156,47 @@ TEST(Launcher, MissingProgramFailsAtStart) {
   EXPECT_FALSE(status->success());
   EXPECT_TRUE(run.saw("cannot start 'no-such-program-xyz'")) << run.all();
 }
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(Launcher, SummaryShowsTheStepsAndLogsEveryProcessToItsFile) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("launch_logs_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  LaunchRun run("processes:\n" + component("shown") + component("quiet"),
+                {"--summary", "--show", "shown", "--log-dir", dir.string()});
+  ASSERT_TRUE(eventually([&] { return run.saw("'quiet' ready"); }, std::chrono::seconds(30)))
+      << run.all();
+  EXPECT_TRUE(run.saw("'shown' ready")) << run.all();
+  EXPECT_TRUE(run.saw("[shown] ")) << run.all();
+  EXPECT_FALSE(run.saw("[quiet] ")) << "not in --show\n" << run.all();
+  EXPECT_FALSE(run.saw("started 'shown' (pid")) << "the launcher's own log goes to its file\n"
+                                                << run.all();
+  run.process->send_signal(SIGTERM);
+  const auto status = run.process->wait_for(std::chrono::seconds(20));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(status->success()) << status->describe() << "\n" << run.all();
+  EXPECT_TRUE(run.saw("stopped: every process ended cleanly")) << run.all();
+  for (const char* name : {"shown", "quiet"}) {
+    const std::string log = read_file(dir / (std::string(name) + ".log"));
+    EXPECT_NE(log.find("starting: "), std::string::npos) << name << ".log:\n" << log;
+  }
+  const std::string launcher = read_file(dir / "launcher.log");
+  EXPECT_NE(launcher.find("started 'quiet' (pid"), std::string::npos) << launcher;
+  EXPECT_NE(launcher.find("'quiet' stopped cleanly"), std::string::npos) << launcher;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Launcher, ShowRefusesAProcessNotInTheLaunch) {
+  LaunchRun run("processes:\n" + component("only"), {"--show", "nobody"});
+  const auto status = run.process->wait_for(std::chrono::seconds(20));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->exited ? status->code : -1, 2) << run.all();
+  EXPECT_TRUE(run.saw("--show: no process 'nobody' in the launch")) << run.all();
+}
+

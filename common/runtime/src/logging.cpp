@@ -15,7 +15,7 @@ void setup_logging(const std::string& program, const std::string& level) {
   }
   // Logs go to stderr so that stdout stays for data (topic echo, JSON results).
   auto logger = spdlog::stderr_color_mt(program);
-  logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %^%-5l%$ [%n] %v");
+  logger->set_pattern(kLogPattern);
   logger->set_level(parsed);
   spdlog::set_default_logger(logger);
 }

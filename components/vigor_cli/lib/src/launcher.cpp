@@ -1,9 +1,11 @@
 #include "vigor/launch/launcher.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -11,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "vigor/runtime/logging.hpp"
 #include "vigor/runtime/process.hpp"
 #include "vigor/runtime/stop_signal.hpp"
 #include "vigor/runtime/subscriber.hpp"
@@ -41,6 +44,13 @@ struct Running {
 class Launch {
  public:
   Launch(const LaunchFile& file, const LaunchOptions& options) : file_(file), options_(options) {
+    if (options.summary) {
+      // Not registered: the default logger is also called "launch".
+      progress_ = std::make_shared<spdlog::logger>(
+          "launch", std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+      progress_->set_pattern(runtime::kLogPattern);
+    }
+    if (!options.log_dir.empty()) std::filesystem::create_directories(options.log_dir);
     domain_ = options.domain_id >= 0 ? options.domain_id
                                      : file.domain_id.value_or(runtime::resolve_domain_id(-1));
     participant_ = std::make_unique<runtime::Participant>(
@@ -57,6 +67,9 @@ class Launch {
   int run() {
     spdlog::info("launch '{}': {} processes on DDS domain {}", file_.name, file_.processes.size(),
                  domain_);
+    step("launch '" + file_.name + "': " + std::to_string(file_.processes.size()) +
+         " processes on DDS domain " + std::to_string(domain_) +
+         (options_.log_dir.empty() ? "" : ", a log per process in " + options_.log_dir));
     running_.reserve(file_.processes.size());
     for (const auto& entry : file_.processes) {
       if (StopSignal::requested()) return stop_all("stop requested while starting", 0);
@@ -78,8 +91,9 @@ class Launch {
           if (auto code = on_exit(r, *s)) return *code;
           continue;
         }
-        return stop_all("'" + entry.name + "' never became ready", 1);
+        return stop_all("'" + entry.name + "' never became ready" + log_hint(entry.name), 1);
       }
+      step("'" + entry.name + (entry.ready == Readiness::kStarted ? "' started" : "' ready"));
     }
     spdlog::info("launch '{}': all processes ready", file_.name);
     return supervise();
@@ -101,7 +115,15 @@ class Launch {
     spec.env["VIGOR_DOMAIN_ID"] = std::to_string(domain_);
     if (!options_.dds_profiles.empty()) spec.env["VIGOR_DDS_PROFILES"] = options_.dds_profiles;
     const std::string prefix = "[" + e.name + "] ";
-    spec.on_line = [prefix](const std::string& line) {
+    const bool shown = options_.shown.empty() || options_.shown.count(e.name) > 0;
+    std::shared_ptr<std::ofstream> log;
+    if (!options_.log_dir.empty()) {
+      log = std::make_shared<std::ofstream>(log_path(e.name), std::ios::app);
+      if (!*log) spdlog::warn("cannot write {}: '{}' is not logged", log_path(e.name), e.name);
+    }
+    spec.on_line = [prefix, shown, log](const std::string& line) {
+      if (log) *log << line << std::endl;  // each on its own reader thread: no lock needed
+      if (!shown) return;
       std::lock_guard lock(g_output_mutex);
       std::cout << prefix << line << std::endl;
     };
@@ -158,6 +180,7 @@ class Launch {
     const auto& e = *r.entry;
     if (e.completes_launch) {
       spdlog::info("'{}' completed: {}", e.name, status.describe());
+      step("'" + e.name + "' completed: " + status.describe());
       return stop_all("'" + e.name + "' completed", status.success() ? 0 : 1);
     }
     const bool restart = (e.restart == RestartPolicy::kAlways ||
@@ -169,15 +192,18 @@ class Launch {
                    e.max_restarts);
       if (start(r) && wait_ready(r)) return std::nullopt;
       if (auto s = r.child ? r.child->poll() : std::nullopt) return on_exit(r, *s);
-      if (e.required) return stop_all("'" + e.name + "' could not be restarted", 1);
+      if (e.required) {
+        return stop_all("'" + e.name + "' could not be restarted" + log_hint(e.name), 1);
+      }
       r.child.reset();
       return std::nullopt;
     }
     if (e.required) {
-      spdlog::error("required process '{}' ended: {}", e.name, status.describe());
+      spdlog::error("required process '{}' ended: {}{}", e.name, status.describe(),
+                    log_hint(e.name));
       return stop_all("required process '" + e.name + "' ended", 1);
     }
-    spdlog::warn("optional process '{}' ended: {}", e.name, status.describe());
+    spdlog::warn("optional process '{}' ended: {}{}", e.name, status.describe(), log_hint(e.name));
     r.child.reset();
     return std::nullopt;
   }
@@ -193,16 +219,32 @@ class Launch {
         if (s.success()) {
           spdlog::info("'{}' stopped cleanly", it->entry->name);
         } else {
-          spdlog::warn("'{}' did not stop cleanly: {}", it->entry->name, s.describe());
+          spdlog::warn("'{}' did not stop cleanly: {}{}", it->entry->name, s.describe(),
+                       log_hint(it->entry->name));
           if (code == 0) code = 1;
         }
       }
     }
+    step(code == 0 ? "stopped: every process ended cleanly"
+                   : "stopped: exit code " + std::to_string(code));
     return code;
+  }
+
+  // One line of the launch's progress, when a summary was asked for.
+  void step(const std::string& text) {
+    if (progress_) progress_->info("{}", text);
+  }
+  std::string log_path(const std::string& name) const {
+    return (std::filesystem::path(options_.log_dir) / (name + ".log")).string();
+  }
+  // Where to read what a process said, for the messages about its end.
+  std::string log_hint(const std::string& name) const {
+    return options_.log_dir.empty() ? "" : " (its log: " + log_path(name) + ")";
   }
 
   const LaunchFile& file_;
   const LaunchOptions& options_;
+  std::shared_ptr<spdlog::logger> progress_;
   int domain_ = 0;
   std::unique_ptr<runtime::Participant> participant_;
   std::unique_ptr<runtime::Subscriber<msg::Health>> health_;
