@@ -1,3 +1,5 @@
+// Our own CRC-32 rather than zlib's crc32 (linked anyway): 2.2-2.4x its speed, which makes the
+// MCAP writer 13-19 % faster on camera frames (docs/results.md, vigor_bench_crc32).
 #include <array>
 #include <bit>
 #include <cstring>
