@@ -1,5 +1,5 @@
 # The simulated eye-in-hand cell of cell-eye-in-hand.yaml with the camera behind the real GigE
-# Vision stack: vigor-gige-sim serves a GigE Vision camera on 127.0.0.1 (Aravis' ArvGvFakeCamera)
+# Vision stack: gige_sim serves a GigE Vision camera on 127.0.0.1 (Aravis' ArvGvFakeCamera)
 # whose frames are the cell rendered from robot/joint_state, and camera_gige captures it through
 # Aravis and publishes camera/eye/{frame,image,info} as sim_camera would.
 #   vigor launch deploy/cell-eye-in-hand-gige.yaml       (then drive it with `vigor op`)
@@ -25,7 +25,7 @@ processes:
            # slow operator moves, so that the tracker follows them
            --set, move.speed_fraction=0.01]
   - name: gige_sim
-    command: vigor-gige-sim
+    command: gige_sim
     # heartbeat: with --cell it publishes its health (WARNING until the first joint state)
     args: [--cell, -i, 127.0.0.1, -s, VIGOR-EYE, --frame-rate, "25",
            --config, "${LAUNCH_DIR}/config/eye-in-hand-cell.yaml",   # the same world

@@ -4,7 +4,7 @@
 name: demo
 processes:
   - name: recorder     # keeps the run for diagnosis: vigor bag info / vigor play / vigor topic
-    command: vigor-record
+    command: vigor_record
     pass_name: false
     ready: started
     required: false

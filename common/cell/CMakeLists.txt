@@ -3,5 +3,5 @@
 # What the gateway and the servo *believe* (their calibrations) is theirs, not this.
 vigor_add_library(vigor_cell
   SOURCES src/cell_model.cpp src/cell_model_parameters.cpp src/turntable_drive.cpp
-  PUBLIC_DEPS vigor_kinematics vigor_parameters Eigen3::Eigen
+  PUBLIC_DEPS vigor_kinematics vigor_runtime_parameters Eigen3::Eigen
   DEPS vigor_geometry)

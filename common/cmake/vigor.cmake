@@ -1,18 +1,23 @@
 # Helper functions used by every CMakeLists.txt of the project.
 
 # vigor_add_library(NAME SOURCES a.cpp ... [DEPS target ...] [PUBLIC_DEPS ...])
-# A static library whose public headers are in ./include (include them as <vigor/...>).
+# A static library whose public headers are in ./include (a library of common/) or ./lib/include
+# (a component's library beside its main.cpp); include them as <vigor/NAME/...>.
 function(vigor_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PUBLIC_DEPS" ${ARGN})
+  set(include_dir ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  if(NOT EXISTS ${include_dir} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
+    set(include_dir ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
+  endif()
   if(ARG_SOURCES)
     add_library(${name} STATIC ${ARG_SOURCES})
-    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${name} PUBLIC ${include_dir})
     target_compile_options(${name} PRIVATE ${VIGOR_WARNINGS})
     target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_DEPS})
     set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   else()
     add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${name} INTERFACE ${include_dir})
     target_link_libraries(${name} INTERFACE ${ARG_PUBLIC_DEPS} ${ARG_DEPS})
   endif()
 endfunction()

@@ -1,4 +1,4 @@
-// camera_gige: a GigE Vision camera (vigor_gige_capture, Aravis) on DDS. Every complete frame goes
+// camera_gige: a GigE Vision camera (vigor_camera_gige, Aravis) on DDS. Every complete frame goes
 // from the Aravis buffer to the CameraPublisher (one copy, into a loaned camera/<id>/frame sample;
 // camera/<id>/image only while someone listens); camera/<id>/info comes from a camera_info YAML.
 // The capture thread never waits on DDS: without a free loan the frame is dropped and counted.
@@ -12,12 +12,12 @@
 
 #include "vigor/camera_publisher/camera_publisher.hpp"
 #include "vigor/geometry/camera_model.hpp"
-#include "vigor/gige/camera_config.hpp"
-#include "vigor/gige/gige_camera.hpp"
+#include "vigor/camera_gige/camera_config.hpp"
+#include "vigor/camera_gige/gige_camera.hpp"
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/stop_signal.hpp"
 
-namespace vigor::gige {
+namespace vigor::camera_gige {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -153,10 +153,10 @@ class CameraGige {
 };
 
 }  // namespace
-}  // namespace vigor::gige
+}  // namespace vigor::camera_gige
 
 int main(int argc, char** argv) {
-  return vigor::runtime::component_main<vigor::gige::CameraGige, vigor::gige::CameraGigeConfig>(
+  return vigor::runtime::component_main<vigor::camera_gige::CameraGige, vigor::camera_gige::CameraGigeConfig>(
       argc, argv, "camera_gige",
       "GigE Vision camera (Aravis) on DDS: camera/<id>/frame (loaned), camera/<id>/image "
       "(compact, while someone listens), camera/<id>/info; capture statistics in its health.");

@@ -1,22 +1,22 @@
 // edge_tracker: camera images in, TrackedPose (E = camera <- object) out, every frame
-// (paper §2.3). The tracking itself is vigor::tracking::EdgeTracker; this file wires it to topics.
+// (paper §2.3). The tracking itself is vigor::edge_tracker::EdgeTracker; this file wires it to topics.
 #include <spdlog/spdlog.h>
 
 #include <mutex>
 #include <optional>
 #include <opencv2/imgproc.hpp>
 
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 #include "vigor/scene/model.hpp"
-#include "vigor/tracking/bsp_visibility.hpp"
-#include "vigor/tracking/edge_tracker.hpp"
-#include "vigor/tracking/tracker_parameters.hpp"
+#include "vigor/edge_tracker/bsp_visibility.hpp"
+#include "vigor/edge_tracker/edge_tracker.hpp"
+#include "vigor/edge_tracker/tracker_parameters.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 struct EdgeTrackerComponentConfig {
@@ -93,13 +93,13 @@ class EdgeTrackerComponent {
       frame_sub_ = std::make_unique<runtime::Subscriber<msg::ImageFrame>>(
           ctx.participant(), base + "frame", runtime::QosKind::kImageFrame,
           [this](const msg::ImageFrame& m, const runtime::SampleMeta& meta) {
-            on_image(m.stamp_ns(), m.seq(), [&] { return convert::view_of(m); }, meta);
+            on_image(m.stamp_ns(), m.seq(), [&] { return msg_convert::view_of(m); }, meta);
           });
     } else {
       image_sub_ = std::make_unique<runtime::Subscriber<msg::Image>>(
           ctx.participant(), base + "image", runtime::QosKind::kImage,
           [this](const msg::Image& m, const runtime::SampleMeta& meta) {
-            on_image(m.header().stamp_ns(), m.header().seq(), [&] { return convert::view_of(m); },
+            on_image(m.header().stamp_ns(), m.header().seq(), [&] { return msg_convert::view_of(m); },
                      meta);
           });
     }
@@ -138,7 +138,7 @@ class EdgeTrackerComponent {
   void on_init_pose(const msg::TrackedPose& m) {
     if (m.status() != msg::TRACKING_OK) return;
     std::string why;
-    const std::optional<Eigen::Isometry3d> pose = convert::pose_of(m, &why);
+    const std::optional<Eigen::Isometry3d> pose = msg_convert::pose_of(m, &why);
     if (!pose) {
       spdlog::warn("{}: pose refused: {}", config_.init_pose_topic, why);
       return;
@@ -162,7 +162,7 @@ class EdgeTrackerComponent {
     if (!tracker_.initialised()) {
       out.status(msg::TRACKING_INITIALISING);
       out.reason("no initial pose");
-      convert::set_pose(out, Eigen::Isometry3d::Identity());
+      msg_convert::set_pose(out, Eigen::Isometry3d::Identity());
       pose_pub_.publish(out);
       return;
     }
@@ -195,7 +195,7 @@ class EdgeTrackerComponent {
       r.camera_from_object = Eigen::Isometry3d::Identity();
     }
     const double ms = (runtime::monotonic_ns() - t0) * 1e-6;
-    convert::set_pose(out, r.camera_from_object);
+    msg_convert::set_pose(out, r.camera_from_object);
     for (int i = 0; i < 36; ++i) out.covariance()[i] = r.covariance(i / 6, i % 6);
     out.nodes_sampled(r.nodes_sampled);
     out.nodes_matched(r.nodes_matched);
@@ -238,11 +238,11 @@ class EdgeTrackerComponent {
 };
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker
 
 int main(int argc, char** argv) {
-  return vigor::runtime::component_main<vigor::tracking::EdgeTrackerComponent,
-                                        vigor::tracking::EdgeTrackerComponentConfig>(
+  return vigor::runtime::component_main<vigor::edge_tracker::EdgeTrackerComponent,
+                                        vigor::edge_tracker::EdgeTrackerComponentConfig>(
       argc, argv, "edge_tracker",
       "Model-based edge tracker (paper §2.3): camera images in, TrackedPose out, every frame.");
 }

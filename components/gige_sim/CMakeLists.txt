@@ -1,5 +1,5 @@
 # gige_sim: a GigE Vision camera on loopback (Aravis ArvGvFakeCamera) fed by a frame source: the
 # stock ramp, or with --cell the simulated cell rendered from robot/joint_state.
 add_subdirectory(lib)
-vigor_add_executable(vigor-gige-sim SOURCES main.cpp cell_frame_source.cpp
-  DEPS vigor_gige_sim vigor_cell_view vigor_runtime vigor_parameters CLI11::CLI11 spdlog::spdlog)
+vigor_add_executable(gige_sim SOURCES main.cpp cell_frame_source.cpp
+  DEPS vigor_gige_sim vigor_sim_camera vigor_runtime vigor_runtime_parameters CLI11::CLI11 spdlog::spdlog)

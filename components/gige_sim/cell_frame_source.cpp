@@ -21,7 +21,7 @@ void CellSourceConfig::declare(runtime::Parameters& p) {
 
 CellFrameSource::CellFrameSource(const CellSourceConfig& config, const DdsOptions& dds)
     : config_(config),
-      view_(sim::EyeInHandView::from_config(config.view)),
+      view_(sim_camera::EyeInHandView::from_config(config.view)),
       participant_(runtime::ParticipantOptions{dds.name, dds.domain_id, dds.profiles_file,
                                                "vigor_participant"}),
       health_(participant_, dds.name) {
@@ -43,7 +43,7 @@ void CellFrameSource::on_joint_state(const msg::JointState& m) {
   std::vector<std::string> names;
   for (const auto& n : m.name()) names.push_back(n.to_string());
   std::string why;
-  const auto joints = sim::cell_joints_from(names, m.position(), &why);
+  const auto joints = sim_camera::cell_joints_from(names, m.position(), &why);
   if (!joints) {
     spdlog::warn("{}: joint state refused: {}", config_.joint_state_topic, why);
     return;
@@ -54,7 +54,7 @@ void CellFrameSource::on_joint_state(const msg::JointState& m) {
 }
 
 void CellFrameSource::fill(std::uint8_t* data, int width, int height, std::size_t stride) {
-  std::optional<sim::CellJoints> joints;
+  std::optional<sim_camera::CellJoints> joints;
   {
     std::lock_guard lock(mutex_);
     joints = latest_;

@@ -1,5 +1,5 @@
 #pragma once
-// gige_sim's frames from the simulated cell: the eye-in-hand camera's view (vigor_cell_view)
+// gige_sim's frames from the simulated cell: the eye-in-hand camera's view (vigor_sim_camera)
 // rendered, on the fake camera's thread, from the latest robot/joint_state. Owns the DDS side of
 // gige_sim in that mode: the joint state reader and a heartbeat on `health`.
 
@@ -14,15 +14,15 @@
 #include "vigor/runtime/health.hpp"
 #include "vigor/runtime/participant.hpp"
 #include "vigor/runtime/subscriber.hpp"
-#include "vigor/sim/cell_view_config.hpp"
-#include "vigor/sim/eye_in_hand_view.hpp"
+#include "vigor/sim_camera/cell_view_config.hpp"
+#include "vigor/sim_camera/eye_in_hand_view.hpp"
 
 namespace vigor::gige_sim {
 
 struct CellSourceConfig {
   std::string source;  // "pattern" (the stock ramp) or "cell"
   std::string joint_state_topic;
-  sim::CellViewConfig view;
+  sim_camera::CellViewConfig view;
 
   void declare(runtime::Parameters& p);
 };
@@ -53,12 +53,12 @@ class CellFrameSource {
   void on_joint_state(const msg::JointState& m);
 
   CellSourceConfig config_;
-  sim::EyeInHandView view_;  // the fake camera's thread alone
+  sim_camera::EyeInHandView view_;  // the fake camera's thread alone
   runtime::Participant participant_;
   runtime::HealthReporter health_;
 
   std::mutex mutex_;
-  std::optional<sim::CellJoints> latest_;
+  std::optional<sim_camera::CellJoints> latest_;
   Clock::time_point last_rx_{};
   double render_ms_sum_ = 0;
   std::uint64_t rendered_ = 0;

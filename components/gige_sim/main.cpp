@@ -1,7 +1,7 @@
-// vigor-gige-sim: a simulated GigE Vision camera on a local address, served through Aravis'
+// gige_sim: a simulated GigE Vision camera on a local address, served through Aravis'
 // ArvGvFakeCamera. By default it shows the diagonal ramp test pattern; with --cell (parameter
 // source: cell) it subscribes robot/joint_state and every frame is the eye-in-hand camera's view
-// of the simulated cell (vigor_cell_view), so the eye-in-hand demo runs through the real GigE
+// of the simulated cell (vigor_sim_camera), so the eye-in-hand demo runs through the real GigE
 // Vision stack. Flags -i/-s/-r match the stock arv-fake-gv-camera so that either can be the
 // protocol peer of a test.
 
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   cell.declare(parameters);
 
   CLI::App app{
-      "vigor-gige-sim: a GigE Vision camera on a local address (Aravis ArvGvFakeCamera) "
+      "gige_sim: a GigE Vision camera on a local address (Aravis ArvGvFakeCamera) "
       "serving a Mono8 diagonal ramp test pattern, or with --cell the simulated eye-in-hand "
       "camera's view of the cell rendered from robot/joint_state"};
   std::string config_file;
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
       source = cell_source->frame_source();
     }
     vigor::gige_sim::SimulatedGigeCamera camera(config, source);
-    std::cout << "vigor-gige-sim: serving " << config.serial << " on " << config.address
+    std::cout << "gige_sim: serving " << config.serial << " on " << config.address
               << ":3956, " << config.width << "x" << config.height << " " << config.pixel_format
               << " at " << config.frame_rate_hz << " Hz"
               << (cell_source ? ", rendering the cell from " + cell.joint_state_topic : "")
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    std::cout << "vigor-gige-sim: stopped after " << camera.frames_rendered() << " frames"
+    std::cout << "gige_sim: stopped after " << camera.frames_rendered() << " frames"
               << std::endl;
     return 0;
   } catch (const std::exception& e) {

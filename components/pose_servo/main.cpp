@@ -4,17 +4,17 @@
 #include <mutex>
 #include <optional>
 
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/geometry/camera_model.hpp"
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
-#include "vigor/servo/pose_servo_law.hpp"
-#include "vigor/servo/taught_target.hpp"
-#include "vigor/servo/teach_window.hpp"
+#include "vigor/pose_servo/pose_servo_law.hpp"
+#include "vigor/pose_servo/taught_target.hpp"
+#include "vigor/pose_servo/teach_window.hpp"
 
-namespace vigor::servo {
+namespace vigor::pose_servo {
 namespace {
 
 struct PoseServoConfig {
@@ -130,7 +130,7 @@ class PoseServo {
 
   std::optional<TaughtTarget> load_target_file() {
     try {
-      return servo::load_target(config_.target_file);
+      return pose_servo::load_target(config_.target_file);
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
       return std::nullopt;
@@ -140,7 +140,7 @@ class PoseServo {
   void on_pose(const msg::TrackedPose& m) {
     std::string why;
     std::optional<Eigen::Isometry3d> pose;
-    if (m.status() == msg::TRACKING_OK) pose = convert::pose_of(m, &why);
+    if (m.status() == msg::TRACKING_OK) pose = msg_convert::pose_of(m, &why);
     std::lock_guard lock(mutex_);
     last_pose_rx_ns_ = runtime::monotonic_ns();
     if (!pose) {
@@ -246,7 +246,7 @@ class PoseServo {
     s.header().seq(++seq_);
     s.source_image_stamp_ns(source.header().stamp_ns());
     s.source_image_seq(source.image_seq());
-    convert::set_twist(s, twist);
+    msg_convert::set_twist(s, twist);
     screw_pub_.publish(s);
   }
 
@@ -267,10 +267,10 @@ class PoseServo {
 };
 
 }  // namespace
-}  // namespace vigor::servo
+}  // namespace vigor::pose_servo
 
 int main(int argc, char** argv) {
-  return vigor::runtime::component_main<vigor::servo::PoseServo, vigor::servo::PoseServoConfig>(
+  return vigor::runtime::component_main<vigor::pose_servo::PoseServo, vigor::pose_servo::PoseServoConfig>(
       argc, argv, "pose_servo",
       "Eye-in-hand pose servo (paper §2.4): TrackedPose in, camera velocity screw out; TEACH "
       "stores the current pose as the target.");

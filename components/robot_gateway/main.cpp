@@ -6,8 +6,8 @@
 #include <atomic>
 #include <thread>
 
-#include "vigor/gateway/controller_client.hpp"
-#include "vigor/gateway/gateway_core.hpp"
+#include "vigor/robot_gateway/controller_client.hpp"
+#include "vigor/robot_gateway/gateway_core.hpp"
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/latest_value.hpp"
 #include "vigor/runtime/publisher.hpp"
@@ -15,7 +15,7 @@
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 namespace {
 
 struct GatewayConfig {
@@ -262,11 +262,11 @@ class RobotGateway {
 };
 
 }  // namespace
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway
 
 int main(int argc, char** argv) {
-  return vigor::runtime::component_main<vigor::gateway::RobotGateway,
-                                        vigor::gateway::GatewayConfig>(
+  return vigor::runtime::component_main<vigor::robot_gateway::RobotGateway,
+                                        vigor::robot_gateway::GatewayConfig>(
       argc, argv, "robot_gateway",
       "Robot gateway: velocity screws in, joint velocities to the controller over TCP, with the "
       "safety chain (deadline, clamps, joint limits, singularity guard, arm/disarm).");

@@ -1,5 +1,5 @@
 // sim_camera: the eye-in-hand camera of the simulated cell. Renders the part from the latest
-// robot/joint_state at exposure time (FK -> flange -> camera, vigor_cell_view), stamps the frame
+// robot/joint_state at exposure time (FK -> flange -> camera, vigor_sim_camera), stamps the frame
 // with the exposure time and publishes it latency_ms later through the CameraPublisher
 // (camera/<id>/frame, /image, /info).
 #include <spdlog/spdlog.h>
@@ -15,10 +15,10 @@
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
-#include "vigor/sim/delay_line.hpp"
-#include "vigor/sim/eye_in_hand_view.hpp"
+#include "vigor/sim_camera/delay_line.hpp"
+#include "vigor/sim_camera/eye_in_hand_view.hpp"
 
-namespace vigor::sim {
+namespace vigor::sim_camera {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -239,10 +239,10 @@ class SimCamera {
 };
 
 }  // namespace
-}  // namespace vigor::sim
+}  // namespace vigor::sim_camera
 
 int main(int argc, char** argv) {
-  return vigor::runtime::component_main<vigor::sim::SimCamera, vigor::sim::SimCameraConfig>(
+  return vigor::runtime::component_main<vigor::sim_camera::SimCamera, vigor::sim_camera::SimCameraConfig>(
       argc, argv, "sim_camera",
       "Simulated eye-in-hand camera: renders the part from robot/joint_state and publishes "
       "camera/<id>/frame, /image and /info with a configurable rate and latency.");

@@ -1,6 +1,6 @@
 # The simulated cells end to end (separate processes; fixed TCP port, so serial).
 vigor_add_gtest(test_eye_in_hand_cell SOURCES test_eye_in_hand_cell.cpp
-  DEPS vigor_process vigor_test_support nlohmann_json::nlohmann_json
+  DEPS vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300 RUN_SERIAL)
 add_dependencies(test_eye_in_hand_cell vigor robot_sim robot_gateway sim_camera edge_tracker
   pose_servo eye_in_hand_demo)
@@ -8,11 +8,11 @@ add_dependencies(test_eye_in_hand_cell vigor robot_sim robot_gateway sim_camera 
 # The in-process cell of the eye-in-hand experiments (tests/experiments/cell_loop.hpp) against
 # the multi-process cell at the demo's point (issue 4's 20 % rule).
 vigor_add_gtest(test_cell_loop_agreement SOURCES test_cell_loop_agreement.cpp
-  DEPS vigor_cell_loop vigor_process vigor_test_support nlohmann_json::nlohmann_json
+  DEPS vigor_cell_loop vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 400 RUN_SERIAL)
 add_dependencies(test_cell_loop_agreement vigor robot_sim robot_gateway sim_camera edge_tracker
   pose_servo eye_in_hand_demo)
 
 # The cell's world model (common/cell).
 vigor_add_gtest(test_cell_model SOURCES test_cell_model.cpp
-  DEPS vigor_cell vigor_geometry vigor_parameters vigor_test_support LABELS unit)
+  DEPS vigor_cell vigor_geometry vigor_runtime_parameters vigor_test_support LABELS unit)

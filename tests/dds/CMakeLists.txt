@@ -1,5 +1,5 @@
 vigor_add_executable(vigor_test_echo_peer SOURCES echo_peer.cpp DEPS vigor_runtime CLI11::CLI11)
 vigor_add_gtest(test_idl_roundtrip SOURCES test_idl_roundtrip.cpp
-  DEPS vigor_runtime vigor_process vigor_test_support LABELS integration TIMEOUT 120)
+  DEPS vigor_runtime vigor_runtime_process vigor_test_support LABELS integration TIMEOUT 120)
 target_include_directories(test_idl_roundtrip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(test_idl_roundtrip vigor_test_echo_peer)

@@ -8,10 +8,10 @@
 
 #include "roundtrip_types.hpp"
 #include "serialized.hpp"
-#include "vigor/raw/raw_publisher.hpp"
-#include "vigor/raw/raw_subscriber.hpp"
-#include "vigor/raw/topic_graph.hpp"
-#include "vigor/reflect/decode.hpp"
+#include "vigor/dds_raw/raw_publisher.hpp"
+#include "vigor/dds_raw/raw_subscriber.hpp"
+#include "vigor/dds_raw/topic_graph.hpp"
+#include "vigor/idl_reflect/decode.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/test/test_env.hpp"
@@ -30,10 +30,10 @@ runtime::ParticipantOptions options(const std::string& name) {
 struct Received {
   std::mutex mutex;
   std::vector<std::vector<uint8_t>> payloads;
-  std::vector<raw::RawSampleInfo> infos;
+  std::vector<dds_raw::RawSampleInfo> infos;
 
-  raw::RawSubscriber::Handler handler() {
-    return [this](std::span<const uint8_t> p, const raw::RawSampleInfo& info) {
+  dds_raw::RawSubscriber::Handler handler() {
+    return [this](std::span<const uint8_t> p, const dds_raw::RawSampleInfo& info) {
       std::lock_guard lock(mutex);
       payloads.emplace_back(p.begin(), p.end());
       infos.push_back(info);
@@ -64,7 +64,7 @@ TEST(TopicGraph, SeesTypedEndpointsWithQosAndParticipantNames) {
       peer, "rt/graph/screw", QosKind::kCommand, [](const auto&, const auto&) {},
       std::chrono::milliseconds(20));
 
-  raw::TopicGraph graph(options("graph_under_test"));
+  dds_raw::TopicGraph graph(options("graph_under_test"));
   ASSERT_TRUE(eventually([&] {
     auto t = graph.topic("rt/graph/screw");
     return graph.topic("rt/graph/pose") && graph.topic("rt/graph/image") &&
@@ -77,12 +77,12 @@ TEST(TopicGraph, SeesTypedEndpointsWithQosAndParticipantNames) {
   EXPECT_TRUE(p.readers.empty());
   EXPECT_EQ(p.writers[0].participant_name, "typed_peer");
   EXPECT_TRUE(p.writers[0].reliable);
-  EXPECT_EQ(p.writers[0].durability, raw::Durability::kVolatile);
+  EXPECT_EQ(p.writers[0].durability, dds_raw::Durability::kVolatile);
   EXPECT_FALSE(p.type_conflict);
 
   EXPECT_FALSE(graph.topic("rt/graph/image")->writers[0].reliable);
   EXPECT_EQ(graph.topic("rt/graph/status")->writers[0].durability,
-            raw::Durability::kTransientLocal);
+            dds_raw::Durability::kTransientLocal);
   const auto s = *graph.topic("rt/graph/screw");
   EXPECT_EQ(s.type_name, "vigor::msg::VelocityScrew");
   ASSERT_EQ(s.readers.size(), 1u);
@@ -92,7 +92,7 @@ TEST(TopicGraph, SeesTypedEndpointsWithQosAndParticipantNames) {
 
   // The graph's own reader is not listed.
   Received received;
-  raw::RawSubscriber own(graph.participant(), p, received.handler());
+  dds_raw::RawSubscriber own(graph.participant(), p, received.handler());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_TRUE(graph.topic("rt/graph/pose")->readers.empty());
 
@@ -112,7 +112,7 @@ TEST(TopicGraph, SeesTypedEndpointsWithQosAndParticipantNames) {
 
 TEST(RawSubscriber, ReceivesExactlyTheSerializedBytesOfEveryType) {
   runtime::Participant peer(options("typed_writer"));
-  raw::TopicGraph graph(options("raw_reader"));
+  dds_raw::TopicGraph graph(options("raw_reader"));
   vigor::test::for_each_sample([&](const std::string& name, const auto& sample) {
     SCOPED_TRACE(name);
     using Msg = std::decay_t<decltype(sample)>;
@@ -121,7 +121,7 @@ TEST(RawSubscriber, ReceivesExactlyTheSerializedBytesOfEveryType) {
     const auto info = graph.wait_for_writer(topic, std::chrono::seconds(10));
     ASSERT_TRUE(info.has_value());
     Received received;
-    raw::RawSubscriber sub(graph.participant(), *info, received.handler());
+    dds_raw::RawSubscriber sub(graph.participant(), *info, received.handler());
     EXPECT_EQ(sub.type_name(), "vigor::msg::" + name);
     ASSERT_TRUE(eventually([&] { return sub.matched() > 0 && pub.matched() > 0; }));
     ASSERT_TRUE(eventually([&] {
@@ -132,8 +132,8 @@ TEST(RawSubscriber, ReceivesExactlyTheSerializedBytesOfEveryType) {
     const auto sent = vigor::test::serialize(sample);
     expect_same_bytes(received.payloads[0], sent);
     const auto schema =
-        reflect::Schema::parse(msg::idl_schemas().at(sub.type_name()), sub.type_name());
-    EXPECT_EQ(reflect::decode(schema, sub.type_name(), received.payloads[0]),
+        idl_reflect::Schema::parse(msg::idl_schemas().at(sub.type_name()), sub.type_name());
+    EXPECT_EQ(idl_reflect::decode(schema, sub.type_name(), received.payloads[0]),
               vigor::test::expected(sample));
     const auto& meta = received.infos[0];
     EXPECT_GT(meta.source_timestamp_ns, 1600000000000000000LL);
@@ -144,12 +144,12 @@ TEST(RawSubscriber, ReceivesExactlyTheSerializedBytesOfEveryType) {
 
 TEST(RawSubscriber, ChoosesQosTheWritersAccept) {
   runtime::Participant peer(options("qos_writer"));
-  raw::TopicGraph graph(options("qos_reader"));
+  dds_raw::TopicGraph graph(options("qos_reader"));
 
   // Best-effort writer: a reliable reader would never match it.
   runtime::Publisher<msg::Image> image(peer, "rt/qos/image", QosKind::kImage);
   const auto image_topic = *graph.wait_for_writer("rt/qos/image", std::chrono::seconds(10));
-  const auto image_qos = raw::compatible_reader_qos(image_topic);
+  const auto image_qos = dds_raw::compatible_reader_qos(image_topic);
   EXPECT_EQ(image_qos.reliability().kind, eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(image_qos.durability().kind, eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS);
 
@@ -157,11 +157,11 @@ TEST(RawSubscriber, ChoosesQosTheWritersAccept) {
   runtime::Publisher<msg::RobotStatus> status(peer, "rt/qos/status", QosKind::kLatched);
   status.publish(vigor::test::sample_robot_status());
   const auto status_topic = *graph.wait_for_writer("rt/qos/status", std::chrono::seconds(10));
-  const auto status_qos = raw::compatible_reader_qos(status_topic);
+  const auto status_qos = dds_raw::compatible_reader_qos(status_topic);
   EXPECT_EQ(status_qos.reliability().kind, eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(status_qos.durability().kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   Received late;
-  raw::RawSubscriber sub(graph.participant(), status_topic, late.handler());
+  dds_raw::RawSubscriber sub(graph.participant(), status_topic, late.handler());
   ASSERT_TRUE(eventually([&] { return late.count() == 1; })) << "latched sample not replayed";
   std::lock_guard lock(late.mutex);
   expect_same_bytes(late.payloads[0], vigor::test::serialize(vigor::test::sample_robot_status()));
@@ -170,13 +170,13 @@ TEST(RawSubscriber, ChoosesQosTheWritersAccept) {
 
 TEST(RawSubscriber, ReadsThePlainImageFrameThroughTheTransport) {
   runtime::Participant peer(options("frame_writer"));
-  raw::TopicGraph graph(options("frame_reader"));
+  dds_raw::TopicGraph graph(options("frame_reader"));
   runtime::Publisher<msg::ImageFrame> frames(peer, "rt/raw/frame", QosKind::kImageFrame);
   const auto topic = *graph.wait_for_writer("rt/raw/frame", std::chrono::seconds(10));
   Received received;
-  raw::RawReaderOptions keep_two;
+  dds_raw::RawReaderOptions keep_two;
   keep_two.history_depth = 2;
-  raw::RawSubscriber sub(graph.participant(), topic, received.handler(), keep_two);
+  dds_raw::RawSubscriber sub(graph.participant(), topic, received.handler(), keep_two);
   ASSERT_TRUE(eventually([&] { return sub.matched() > 0; }));
   ASSERT_TRUE(eventually(
       [&] {
@@ -188,15 +188,15 @@ TEST(RawSubscriber, ReadsThePlainImageFrameThroughTheTransport) {
       },
       std::chrono::seconds(20)));
   std::lock_guard lock(received.mutex);
-  const auto schema = reflect::Schema::parse(msg::idl_schemas().at("vigor::msg::ImageFrame"));
-  const auto frame = reflect::decode(schema, "vigor::msg::ImageFrame", received.payloads[0]);
+  const auto schema = idl_reflect::Schema::parse(msg::idl_schemas().at("vigor::msg::ImageFrame"));
+  const auto frame = idl_reflect::decode(schema, "vigor::msg::ImageFrame", received.payloads[0]);
   EXPECT_EQ(frame["frame_id"], "camera");
   EXPECT_EQ(frame["width"], 2448);
   EXPECT_EQ(frame["data"]["length"], 10027008);
 }
 
 TEST(RawPublisher, RepublishesBytesATypedReaderReceivesUnchanged) {
-  raw::TopicGraph graph(options("replayer"));
+  dds_raw::TopicGraph graph(options("replayer"));
   runtime::Participant peer(options("typed_reader"));
   std::mutex mutex;
   std::optional<msg::TrackedPose> got;
@@ -208,9 +208,9 @@ TEST(RawPublisher, RepublishesBytesATypedReaderReceivesUnchanged) {
         got = m;
         got_meta = meta;
       });
-  raw::EndpointInfo original;  // as recorded: reliable, volatile
-  raw::RawPublisher pub(graph.participant(), "rt/replay/pose", "vigor::msg::TrackedPose",
-                        raw::writer_qos_like(original));
+  dds_raw::EndpointInfo original;  // as recorded: reliable, volatile
+  dds_raw::RawPublisher pub(graph.participant(), "rt/replay/pose", "vigor::msg::TrackedPose",
+                        dds_raw::writer_qos_like(original));
   ASSERT_TRUE(eventually([&] { return pub.matched() > 0 && sub.matched() > 0; }));
   const auto sample = vigor::test::sample_tracked_pose();
   const auto bytes = vigor::test::serialize(sample);
@@ -228,9 +228,9 @@ TEST(RawPublisher, RepublishesBytesATypedReaderReceivesUnchanged) {
 TEST(RawTopic, RefusesToMixTypedAndRawSupportInOneParticipant) {
   runtime::Participant participant(options("mixed"));
   runtime::Publisher<msg::TrackedPose> typed(participant, "rt/mixed/a", QosKind::kState);
-  EXPECT_THROW(raw::raw_topic(participant, "rt/mixed/b", "vigor::msg::TrackedPose", false),
+  EXPECT_THROW(dds_raw::raw_topic(participant, "rt/mixed/b", "vigor::msg::TrackedPose", false),
                runtime::DdsError);
-  raw::raw_topic(participant, "rt/mixed/c", "vigor::msg::Health", false);
-  EXPECT_THROW(raw::raw_topic(participant, "rt/mixed/c", "vigor::msg::Image", false),
+  dds_raw::raw_topic(participant, "rt/mixed/c", "vigor::msg::Health", false);
+  EXPECT_THROW(dds_raw::raw_topic(participant, "rt/mixed/c", "vigor::msg::Image", false),
                runtime::DdsError);
 }

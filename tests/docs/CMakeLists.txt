@@ -11,6 +11,6 @@ vigor_add_gtest(test_markdown_commands SOURCES test_markdown_commands.cpp
 if(VIGOR_BUILD_BENCHMARKS)
   # Serial: the commands include timing benchmarks, the fixed GigE Vision port and whole cells.
   vigor_add_gtest(test_doc_commands SOURCES test_doc_commands.cpp
-    DEPS vigor_markdown_commands vigor_process vigor_test_support
+    DEPS vigor_markdown_commands vigor_runtime_process vigor_test_support
     LABELS integration TIMEOUT 3600 RUN_SERIAL)
 endif()

@@ -84,10 +84,10 @@ const std::map<std::string, std::string> kHelpInstead = {
      "needs the optional ViSP build (VIGOR_WITH_VISP=1); 2 min 17 s on a loaded machine"},
     {"build/bin/vigor_bench_record --json", "two cases of 60 s each: over 2 minutes"},
     // components/camera_gige/README.md
-    {"vigor-camera-probe --list", "searches the network for GigE Vision cameras"},
-    {"vigor-camera-probe -d 192.168.10.20 --features -n 0", "needs a camera at that address"},
-    {"vigor-camera-probe -d GV01 -n 300 --packet-size 8192 --json", "needs the camera GV01"},
-    {"vigor-camera-probe -c camera.yaml --set gev.socket_buffer_bytes=8000000 -F GainAuto=Off",
+    {"vigor_camera_probe --list", "searches the network for GigE Vision cameras"},
+    {"vigor_camera_probe -d 192.168.10.20 --features -n 0", "needs a camera at that address"},
+    {"vigor_camera_probe -d GV01 -n 300 --packet-size 8192 --json", "needs the camera GV01"},
+    {"vigor_camera_probe -c camera.yaml --set gev.socket_buffer_bytes=8000000 -F GainAuto=Off",
      "needs the camera of camera.yaml"},
 };
 
@@ -191,7 +191,7 @@ std::string tail(const std::string& text, size_t lines) {
   for (size_t n = 0; n <= lines && pos != std::string::npos && pos > 0; ++n) {
     pos = text.rfind('\n', pos - 1);
   }
-  return pos == std::string::npos ? text : text.substr(pos + 1);
+  return pos == std::string::npos || pos >= text.size() ? text : text.substr(pos + 1);
 }
 
 TEST(DocCommands, EveryCodeBlockIsFencedWithALanguage) {

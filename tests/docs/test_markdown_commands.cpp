@@ -57,7 +57,7 @@ TEST(MarkdownCommands, HelpFormKeepsTheProgramAndVigorsSubcommand) {
   EXPECT_EQ(help_form("vigor --domain 3"), "vigor --help");
   EXPECT_EQ(help_form("build/bin/vigor_experiment tracker_vs_visp --json"),
             "build/bin/vigor_experiment --help");
-  EXPECT_EQ(help_form("vigor-camera-probe -d GV01 -n 300"), "vigor-camera-probe --help");
+  EXPECT_EQ(help_form("vigor_camera_probe -d GV01 -n 300"), "vigor_camera_probe --help");
 }
 
 }  // namespace

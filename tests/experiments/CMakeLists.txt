@@ -14,34 +14,34 @@ add_library(vigor_cell_loop STATIC cell_config.cpp cell_loop.cpp cell_protocol.c
   pose_statistics.cpp)
 target_compile_options(vigor_cell_loop PRIVATE ${VIGOR_WARNINGS})
 target_include_directories(vigor_cell_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vigor_cell_loop PUBLIC vigor_robot_sim vigor_gateway_core vigor_cell_view
-  vigor_edge_tracking vigor_pose_servo nlohmann_json::nlohmann_json PRIVATE vigor_launch_core
+target_link_libraries(vigor_cell_loop PUBLIC vigor_robot_sim vigor_robot_gateway vigor_sim_camera
+  vigor_edge_tracker vigor_pose_servo nlohmann_json::nlohmann_json PRIVATE vigor_launch
   vigor_geometry)
 
 # Every exp_*.cpp registers its experiments itself (experiment_registry.hpp).
 file(GLOB experiment_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exp_*.cpp)
 vigor_add_executable(vigor_experiment
   SOURCES experiment_main.cpp ${experiment_sources}
-  DEPS vigor_experiment_scenes vigor_edge_tracking vigor_scene vigor_geometry CLI11::CLI11
+  DEPS vigor_experiment_scenes vigor_edge_tracker vigor_scene vigor_geometry CLI11::CLI11
        nlohmann_json::nlohmann_json spdlog::spdlog ${OpenCV_LIBS} vigor_visp_tracker)
 
-# Renders a short sequence into a folder and runs build/bin/vigor-track on it as a process.
+# Renders a short sequence into a folder and runs build/bin/vigor_track on it as a process.
 vigor_add_gtest(vigor_test_track_cli
   SOURCES test_track_cli.cpp
-  DEPS vigor_experiment_scenes vigor_scene vigor_geometry vigor_process vigor_test_support
+  DEPS vigor_experiment_scenes vigor_scene vigor_geometry vigor_runtime_process vigor_test_support
        ${OpenCV_LIBS}
   LABELS integration TIMEOUT 300)
-add_dependencies(vigor_test_track_cli vigor-track)
+add_dependencies(vigor_test_track_cli vigor_track)
 
 # Smoke run of the sequence experiment: correctness only (no timing).
 vigor_add_gtest(vigor_test_experiment_smoke
   SOURCES test_experiment_smoke.cpp
-  DEPS vigor_process vigor_test_support nlohmann_json::nlohmann_json
+  DEPS vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300)
 add_dependencies(vigor_test_experiment_smoke vigor_experiment)
 
 # stop_latency runs the robot side as processes (tests/support's RobotCell).
-target_link_libraries(vigor_experiment PRIVATE vigor_runtime vigor_process vigor_msg_convert
+target_link_libraries(vigor_experiment PRIVATE vigor_runtime vigor_runtime_process vigor_msg_convert
   vigor_controller_link vigor_test_support)
 add_dependencies(vigor_experiment robot_sim robot_gateway pose_servo)
 

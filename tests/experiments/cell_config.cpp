@@ -8,7 +8,7 @@
 #include "vigor/geometry/se3.hpp"
 #include "vigor/launch/launch_file.hpp"
 #include "vigor/runtime/parameters.hpp"
-#include "vigor/tracking/tracker_parameters.hpp"
+#include "vigor/edge_tracker/tracker_parameters.hpp"
 
 namespace vigor::experiments {
 
@@ -61,8 +61,8 @@ void apply(runtime::Parameters& params, const std::vector<ParameterArgument>& ar
 }
 
 // The gains of components/pose_servo/main.cpp (PoseServoConfig::declare), same keys and ranges.
-void declare_servo_gains(runtime::Parameters& p, servo::PoseServoGains& gains) {
-  const servo::PoseServoGains d;
+void declare_servo_gains(runtime::Parameters& p, pose_servo::PoseServoGains& gains) {
+  const pose_servo::PoseServoGains d;
   p.declare("gain.near", gains.gain_near, d.gain_near, "Gain near the goal, 1/s", {0.01, 20.0});
   p.declare("gain.far", gains.gain_far, d.gain_far, "Gain far from the goal, 1/s", {0.01, 20.0});
   p.declare("gain.error_knee", gains.error_knee, d.error_knee, "Normalised error knee",
@@ -123,7 +123,7 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
     p.declare("model_file", c.tracker_model_file, "", "CAD model");
     p.declare("camera_info_file", camera_info_file, "", "camera_info YAML");
     p.declare("initial_pose", initial_pose, {}, "start pose tx ty tz rx ry rz");
-    tracking::declare_tracker_parameters(p, c.tracker);
+    edge_tracker::declare_tracker_parameters(p, c.tracker);
     apply(p, parameter_arguments_of(file, "edge_tracker"),
           {"camera_id", "image_source", "pose_topic", "command_topic"}, where("edge_tracker"));
     if (c.tracker_model_file.empty())

@@ -10,12 +10,12 @@
 #include <string>
 
 #include "vigor/cell/cell_model_parameters.hpp"
-#include "vigor/gateway/gateway_parameters.hpp"
+#include "vigor/robot_gateway/gateway_parameters.hpp"
 #include "vigor/geometry/camera_model.hpp"
 #include "vigor/robot_sim/sim_parameters.hpp"
-#include "vigor/servo/pose_servo_law.hpp"
-#include "vigor/sim/cell_view_config.hpp"
-#include "vigor/tracking/edge_tracker.hpp"
+#include "vigor/pose_servo/pose_servo_law.hpp"
+#include "vigor/sim_camera/cell_view_config.hpp"
+#include "vigor/edge_tracker/edge_tracker.hpp"
 
 namespace vigor::experiments {
 
@@ -26,15 +26,15 @@ struct CellLoopConfig {
   // not read by the loop.
   cell::CellModelParameters cell;
   robot_sim::SimParameters sim;        // the controller: arm, cycle, noise
-  gateway::GatewayParameters gateway;  // its camera_from_flange is the calibration (may be off)
-  sim::CellViewConfig view;            // the camera's model, intrinsics and rendering
+  robot_gateway::GatewayParameters gateway;  // its camera_from_flange is the calibration (may be off)
+  sim_camera::CellViewConfig view;            // the camera's model, intrinsics and rendering
   double camera_rate_hz = 25;          // sim_camera rate_hz
   double camera_latency_ms = 0;        // sim_camera latency_ms: exposure to publication
-  tracking::EdgeTrackerConfig tracker;
+  edge_tracker::EdgeTrackerConfig tracker;
   std::string tracker_model_file;
   geometry::CameraIntrinsics tracker_intrinsics;  // what the tracker is given (may be off)
   std::optional<Eigen::Isometry3d> tracker_initial_pose;
-  servo::PoseServoGains gains;
+  pose_servo::PoseServoGains gains;
   // Not a parameter of any process: the simulated time from a frame's publication to the servo's
   // screw reaching the gateway (tracking step ~2.5 ms CPU, DDS hops; docs/results.md).
   double pipeline_ms = 5;

@@ -5,7 +5,7 @@
 
 #include "vigor/kinematics/rx90.hpp"
 #include "vigor/scene/model.hpp"
-#include "vigor/tracking/bsp_visibility.hpp"
+#include "vigor/edge_tracker/bsp_visibility.hpp"
 
 namespace vigor::experiments {
 
@@ -17,25 +17,25 @@ constexpr int64_t kStartNs = 1'000'000'000;  // simulated time starts at 1 s (0 
 
 int64_t to_ns(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6)); }
 
-link::JointArray to_array(const JointVector& v) {
-  link::JointArray a{};
+controller_link::JointArray to_array(const JointVector& v) {
+  controller_link::JointArray a{};
   for (int i = 0; i < kinematics::kJointCount; ++i) a[static_cast<size_t>(i)] = v[i];
   return a;
 }
 
-JointVector to_joints(const link::JointArray& a) { return Eigen::Map<const JointVector>(a.data()); }
+JointVector to_joints(const controller_link::JointArray& a) { return Eigen::Map<const JointVector>(a.data()); }
 
-tracking::EdgeTracker make_tracker(const CellLoopConfig& c) {
-  return tracking::EdgeTracker(
-      std::make_shared<tracking::BspVisibility>(scene::load_obj(c.tracker_model_file)),
+edge_tracker::EdgeTracker make_tracker(const CellLoopConfig& c) {
+  return edge_tracker::EdgeTracker(
+      std::make_shared<edge_tracker::BspVisibility>(scene::load_obj(c.tracker_model_file)),
       geometry::CameraModel(c.tracker_intrinsics), c.tracker);
 }
 
 // The camera renders the loop's one cell model.
-sim::EyeInHandView view_of(const CellLoopConfig& c) {
-  sim::CellViewConfig view = c.view;
+sim_camera::EyeInHandView view_of(const CellLoopConfig& c) {
+  sim_camera::CellViewConfig view = c.view;
   view.cell = c.cell;
-  return sim::EyeInHandView::from_config(view);
+  return sim_camera::EyeInHandView::from_config(view);
 }
 
 }  // namespace
@@ -71,7 +71,7 @@ Eigen::Isometry3d CellLoop::base_from_camera() const {
 }
 
 bool CellLoop::teach() {
-  const servo::TeachOutcome taught = teach_window_.teach();
+  const pose_servo::TeachOutcome taught = teach_window_.teach();
   if (!taught.target) return false;
   target_ = *taught.target;
   return true;
@@ -79,8 +79,8 @@ bool CellLoop::teach() {
 
 void CellLoop::expose(int64_t t_ns) {
   const cv::Mat image = view_.render(arm_sim_.position(), turntable_.angle());
-  tracking::TrackResult result;  // without an initial pose the component answers INITIALISING
-  result.status = tracking::TrackStatus::kInitialising;
+  edge_tracker::TrackResult result;  // without an initial pose the component answers INITIALISING
+  result.status = edge_tracker::TrackStatus::kInitialising;
   if (tracker_.initialised()) result = tracker_.track(image);
   pending_frames_.push_back({t_ns + frame_to_servo_ns_, std::move(result)});
 }
@@ -89,20 +89,20 @@ void CellLoop::expose(int64_t t_ns) {
 void CellLoop::deliver(const PendingFrame& frame) {
   clock_.set(std::chrono::nanoseconds(frame.due_ns));
   ++frames_;
-  tracking_ = frame.result.status == tracking::TrackStatus::kTracking &&
+  tracking_ = frame.result.status == edge_tracker::TrackStatus::kTracking &&
               geometry::is_finite(frame.result.camera_from_object);
-  gateway::ScrewInput screw;
+  robot_gateway::ScrewInput screw;
   screw.frame_id = "camera";
   converged_ = false;
   if (!tracking_) {
-    if (frame.result.status == tracking::TrackStatus::kLost) ++lost_frames_;
+    if (frame.result.status == edge_tracker::TrackStatus::kLost) ++lost_frames_;
     last_good_.reset();
     teach_window_.clear();
   } else {
     last_good_ = frame.result.camera_from_object;
     teach_window_.add(*last_good_);
     if (target_) {
-      const servo::ServoCommand c = servo::compute_command(*last_good_, *target_, config_.gains);
+      const pose_servo::ServoCommand c = pose_servo::compute_command(*last_good_, *target_, config_.gains);
       screw.twist = c.twist;
       converged_ = c.converged;
     }
@@ -117,7 +117,7 @@ void CellLoop::controller_cycle() {
   if (answer_) {
     in.command_on_time = true;
     const JointVector v = to_joints(answer_->velocity);
-    in.rearm_request = (answer_->flags & link::command_flag::kRearm) && v.isZero(0);
+    in.rearm_request = (answer_->flags & controller_link::command_flag::kRearm) && v.isZero(0);
     pending_commands_.push_back({now_ns_ + command_latency_ns_, v, answer_->state_sequence});
     answer_.reset();
   }
@@ -127,13 +127,13 @@ void CellLoop::controller_cycle() {
     pending_commands_.pop_front();
   }
   const double dt = static_cast<double>(cycle_ns_) * 1e-9;
-  const link::ControllerStatus before = arm_sim_.status();
+  const controller_link::ControllerStatus before = arm_sim_.status();
   arm_sim_.step(dt, in);
   turntable_.step(dt);
-  if (before == link::ControllerStatus::kFaulted && arm_sim_.status() != before) {
+  if (before == controller_link::ControllerStatus::kFaulted && arm_sim_.status() != before) {
     pending_commands_.clear();
   }
-  link::State s;
+  controller_link::State s;
   s.cycle_index = cycle_index_++;
   s.cycle_time_ns = static_cast<uint64_t>(now_ns_);
   s.status = arm_sim_.status();

@@ -23,15 +23,15 @@
 #include <optional>
 
 #include "cell_config.hpp"
-#include "vigor/gateway/clock.hpp"
-#include "vigor/gateway/gateway_core.hpp"
+#include "vigor/robot_gateway/clock.hpp"
+#include "vigor/robot_gateway/gateway_core.hpp"
 #include "vigor/robot_sim/arm_simulator.hpp"
 #include "vigor/cell/cell_model.hpp"
 #include "vigor/cell/turntable_drive.hpp"
-#include "vigor/servo/pose_servo_law.hpp"
-#include "vigor/servo/teach_window.hpp"
-#include "vigor/sim/eye_in_hand_view.hpp"
-#include "vigor/tracking/edge_tracker.hpp"
+#include "vigor/pose_servo/pose_servo_law.hpp"
+#include "vigor/pose_servo/teach_window.hpp"
+#include "vigor/sim_camera/eye_in_hand_view.hpp"
+#include "vigor/edge_tracker/edge_tracker.hpp"
 
 namespace vigor::experiments {
 
@@ -47,7 +47,7 @@ class CellLoop {
   double now_s() const;
 
   // The operator's side (what `vigor op` sends).
-  gateway::GatewayCore& gateway() { return gateway_; }
+  robot_gateway::GatewayCore& gateway() { return gateway_; }
   void request_turntable(double angle) { turntable_.request(angle); }
   // TEACH as pose_servo: the mean of the recent TRACKING poses (teach_window.hpp) becomes the
   // target; false (nothing changed) if the window refuses.
@@ -69,13 +69,13 @@ class CellLoop {
   Eigen::Isometry3d base_from_flange() const;
   Eigen::Isometry3d base_from_camera() const;
   const kinematics::ArmModel& arm() const { return arm_; }
-  const sim::EyeInHandView& view() const { return view_; }
+  const sim_camera::EyeInHandView& view() const { return view_; }
   const CellLoopConfig& config() const { return config_; }
 
  private:
   struct PendingFrame {
     int64_t due_ns;  // when its pose reaches the servo
-    tracking::TrackResult result;
+    edge_tracker::TrackResult result;
   };
   struct PendingCommand {
     int64_t due_ns;
@@ -91,17 +91,17 @@ class CellLoop {
   cell::CellModel cell_;
   robot_sim::ArmSimulator arm_sim_;
   cell::TurntableDrive turntable_;
-  gateway::FakeClock clock_;
-  gateway::GatewayCore gateway_;
-  sim::EyeInHandView view_;
-  tracking::EdgeTracker tracker_;
+  robot_gateway::FakeClock clock_;
+  robot_gateway::GatewayCore gateway_;
+  sim_camera::EyeInHandView view_;
+  edge_tracker::EdgeTracker tracker_;
 
   const int64_t cycle_ns_, frame_ns_, frame_to_servo_ns_, command_latency_ns_;
   int64_t now_ns_ = 0;  // the last cycle's time
   int64_t next_exposure_ns_;
   uint64_t state_sequence_ = 0;
   uint64_t cycle_index_ = 0;
-  std::optional<link::Command> answer_;  // the gateway's Command for the last State
+  std::optional<controller_link::Command> answer_;  // the gateway's Command for the last State
   std::deque<PendingCommand> pending_commands_;
   std::deque<PendingFrame> pending_frames_;
 
@@ -109,7 +109,7 @@ class CellLoop {
   bool converged_ = false;
   std::optional<Eigen::Isometry3d> last_good_;  // the servo's last TRACKING pose
   std::optional<Eigen::Isometry3d> target_;
-  servo::TeachWindow teach_window_{servo::TeachWindowConfig{}};  // pose_servo's defaults
+  pose_servo::TeachWindow teach_window_{pose_servo::TeachWindowConfig{}};  // pose_servo's defaults
   int frames_ = 0, lost_frames_ = 0;
 };
 

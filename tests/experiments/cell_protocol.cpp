@@ -10,7 +10,7 @@ namespace vigor::experiments {
 
 namespace {
 
-using gateway::Mode;
+using robot_gateway::Mode;
 using kinematics::JointVector;
 
 constexpr double kDeg = std::numbers::pi / 180;
@@ -40,7 +40,7 @@ void settle_and_teach(CellLoop& cell, double settle_s) {
 }
 
 void move_to(CellLoop& cell, const JointVector& q) {
-  const gateway::Outcome o = cell.gateway().move_to(q);
+  const robot_gateway::Outcome o = cell.gateway().move_to(q);
   if (!o.accepted()) throw std::runtime_error("MOVE_TO refused: " + o.reason);
   require(cell, "move-to finished", 60, [&] {
     const Mode m = cell.gateway().status().mode;
@@ -56,7 +56,7 @@ void move_to(CellLoop& cell, const JointVector& q) {
 HomingResult home(CellLoop& cell, const HomingOptions& options) {
   HomingResult r;
   const double t0 = cell.now_s();
-  const gateway::Outcome o = cell.gateway().arm();
+  const robot_gateway::Outcome o = cell.gateway().arm();
   if (!o.accepted()) throw std::runtime_error("ARM refused: " + o.reason);
   double converged_since = -1;
   bool faulted = false;

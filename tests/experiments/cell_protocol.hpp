@@ -1,5 +1,5 @@
 #pragma once
-// The operator's steps of components/cell_demo/main.cpp (the eye-in-hand experiment, paper
+// The operator's steps of components/eye_in_hand_demo/main.cpp (the eye-in-hand experiment, paper
 // §2.5.2) on the in-process cell: wait for TRACKING, let the tracker settle, teach, move-to the
 // start, arm, wait until the servo has reported convergence for 0.5 s, disarm, read the joints
 // 0.3 s later. Each step that the demo would time out on throws std::runtime_error naming it.

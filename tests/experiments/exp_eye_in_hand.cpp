@@ -190,7 +190,7 @@ json eye_in_hand_repeatability(const ExperimentOptions& options) {
       if (cell.tracked_pose()) {
         const auto drift = tracker_bias_change(cell, taught_truth);
         // What the servo still sees at the end (its error, eqs. 13-15).
-        const servo::PoseError seen = servo::pose_error(*cell.tracked_pose(), *cell.target());
+        const pose_servo::PoseError seen = pose_servo::pose_error(*cell.tracked_pose(), *cell.target());
         entry.update({{"tracker_bias_change_mm", drift.translation_m * 1e3},
                       {"tracker_bias_change_deg", drift.rotation_rad / kDeg},
                       {"servo_error_mm", seen.translation_m() * 1e3},
@@ -201,7 +201,7 @@ json eye_in_hand_repeatability(const ExperimentOptions& options) {
         // the arm can still move and the tracker still sees the part.
         failures.push_back("run " + std::to_string(run) + " did not converge" +
                            (h.stop_reason.empty() ? "" : ": " + h.stop_reason));
-        if (cell.gateway().status().mode == gateway::Mode::kFault) cell.gateway().clear();
+        if (cell.gateway().status().mode == robot_gateway::Mode::kFault) cell.gateway().clear();
         cell.run_for(0.5);
         if (!cell.tracking()) failure = failures.back() + ", and the tracker lost the part";
       } else {

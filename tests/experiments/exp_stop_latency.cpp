@@ -15,7 +15,7 @@
 #include <regex>
 
 #include "experiment_registry.hpp"
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/test/robot_cell.hpp"
 
 namespace vigor::experiments {
@@ -53,7 +53,7 @@ msg::TrackedPose tracked(double x, uint64_t seq) {
   m.header().frame_id("camera");
   m.header().seq(seq);
   m.image_seq(seq);
-  convert::set_pose(m, e);
+  msg_convert::set_pose(m, e);
   m.status(msg::TRACKING_OK);
   m.quality(0.9);
   return m;

@@ -12,8 +12,8 @@
 #include <vigor/geometry/se3.hpp>
 #include <vigor/scene/model.hpp>
 #include <vigor/scene/renderer.hpp>
-#include <vigor/tracking/bsp_visibility.hpp>
-#include <vigor/tracking/edge_tracker.hpp>
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
 
 #include "experiment_registry.hpp"
 #include "scenes.hpp"
@@ -46,14 +46,14 @@ json tracker_jitter(const ExperimentOptions& options) {
   scene::RenderOptions render;
   render.noise_sigma = 2.0;
   scene::SceneRenderer renderer(model, camera, render);
-  tracking::EdgeTracker tracker(std::make_shared<tracking::BspVisibility>(model), camera);
+  edge_tracker::EdgeTracker tracker(std::make_shared<edge_tracker::BspVisibility>(model), camera);
   tracker.initialise(experiments::offset_pose(truth, kStartMm, kStartDeg));
 
   std::vector<Eigen::Isometry3d> poses;
   int lost = 0, nodes = 0;
   for (int i = 0; i < frames; ++i) {
-    const tracking::TrackResult r = tracker.track(renderer.render(truth).image);
-    if (r.status == tracking::TrackStatus::kLost) ++lost;
+    const edge_tracker::TrackResult r = tracker.track(renderer.render(truth).image);
+    if (r.status == edge_tracker::TrackStatus::kLost) ++lost;
     if (i >= skip) {
       poses.push_back(r.camera_from_object);
       nodes += r.nodes_sampled;
@@ -107,7 +107,7 @@ json tracker_sequence(const ExperimentOptions& options) {
   scene::SceneRenderer renderer(model, camera, clear);
   scene::SceneRenderer occluding_renderer(model, camera, occluded);
 
-  tracking::EdgeTracker tracker(std::make_shared<tracking::BspVisibility>(model), camera);
+  edge_tracker::EdgeTracker tracker(std::make_shared<edge_tracker::BspVisibility>(model), camera);
   tracker.initialise(experiments::offset_pose(path.camera_from_object.front(), kStartMm, kStartDeg));
   const int warm_up = tracker.config().frames_to_confirm;  // INITIALISING by design
 
@@ -120,14 +120,14 @@ json tracker_sequence(const ExperimentOptions& options) {
     const bool occlude = i >= occlusion_from && i < occlusion_to;
     const cv::Mat image = (occlude ? occluding_renderer : renderer).render(truth).image;
     const auto t0 = std::chrono::steady_clock::now();
-    const tracking::TrackResult r = tracker.track(image);
+    const edge_tracker::TrackResult r = tracker.track(image);
     tracking_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const PoseError e = pose_error(r.camera_from_object, truth);
-    if (r.status == tracking::TrackStatus::kLost) {
+    if (r.status == edge_tracker::TrackStatus::kLost) {
       ++lost;
       if (first_lost_reason.empty()) first_lost_reason = "frame " + std::to_string(i) + ": " + r.reason;
     }
-    if (r.status != tracking::TrackStatus::kTracking) continue;
+    if (r.status != edge_tracker::TrackStatus::kTracking) continue;
     ++tracking;
     const bool good = e.mm <= 2.0 && e.deg <= 1.0;
     if (!good) ++false_good;

@@ -9,8 +9,8 @@
 #include <numbers>
 #include <vigor/scene/model.hpp>
 #include <vigor/scene/renderer.hpp>
-#include <vigor/tracking/bsp_visibility.hpp>
-#include <vigor/tracking/edge_tracker.hpp>
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
 
 #include "experiment_registry.hpp"
 #include "scenes.hpp"
@@ -49,12 +49,12 @@ struct Run {
 Run track_sequence(const scene::Model& model, const experiments::Trajectory& path,
                    scene::SceneRenderer& renderer, const geometry::CameraIntrinsics& truth_k,
                    const geometry::CameraIntrinsics& start_k, bool estimate) {
-  tracking::EdgeTrackerConfig config;
+  edge_tracker::EdgeTrackerConfig config;
   config.solver.estimate_intrinsics = estimate;
   // The calibration is believed to within ~6 % (50 px on f = 800): the prior must admit the
   // 5 % error, and the images' information soon outweighs it.
   config.solver.intrinsics_prior_px = 50;
-  tracking::EdgeTracker tracker(std::make_shared<tracking::BspVisibility>(model),
+  edge_tracker::EdgeTracker tracker(std::make_shared<edge_tracker::BspVisibility>(model),
                                 geometry::CameraModel(start_k), config);
   tracker.initialise(
       experiments::offset_pose(path.camera_from_object.front(), kStartMm, kStartDeg));
@@ -63,13 +63,13 @@ Run track_sequence(const scene::Model& model, const experiments::Trajectory& pat
   const int frames = static_cast<int>(path.camera_from_object.size());
   for (int i = 0; i < frames; ++i) {
     const Eigen::Isometry3d& truth = path.camera_from_object[i];
-    const tracking::TrackResult r = tracker.track(renderer.render(truth).image);
+    const edge_tracker::TrackResult r = tracker.track(renderer.render(truth).image);
     const experiments::PoseError e = experiments::pose_error(r.camera_from_object, truth);
-    if (r.status == tracking::TrackStatus::kLost) {
+    if (r.status == edge_tracker::TrackStatus::kLost) {
       ++run.lost;
       if (run.first_lost.empty()) run.first_lost = "frame " + std::to_string(i) + ": " + r.reason;
     }
-    if (r.status == tracking::TrackStatus::kTracking) {
+    if (r.status == edge_tracker::TrackStatus::kTracking) {
       ++run.tracking;
       run.sum_mm += e.mm;
       run.sum_deg += e.deg;

@@ -24,8 +24,8 @@
 #ifdef VIGOR_HAVE_VISP
 #include <vigor/scene/model.hpp>
 #include <vigor/scene/renderer.hpp>
-#include <vigor/tracking/bsp_visibility.hpp>
-#include <vigor/tracking/edge_tracker.hpp>
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
 
 #include "scenes.hpp"
 #include "visp_edge_tracker.hpp"
@@ -159,7 +159,7 @@ json run(const Sequence& sequence, const scene::Model& model, const std::string&
 
   const Eigen::Isometry3d start =
       experiments::offset_pose(sequence.truth.front(), kStartMm, kStartDeg);
-  tracking::EdgeTracker ours(std::make_shared<tracking::BspVisibility>(model), camera);
+  edge_tracker::EdgeTracker ours(std::make_shared<edge_tracker::BspVisibility>(model), camera);
   ours.initialise(start);
   Score ours_score;
   std::vector<std::unique_ptr<VispRun> > visps;
@@ -173,9 +173,9 @@ json run(const Sequence& sequence, const scene::Model& model, const std::string&
     const cv::Mat image = (occlude ? occluding_renderer : renderer).render(truth).image;
 
     const auto t0 = std::chrono::steady_clock::now();
-    const tracking::TrackResult r = ours.track(image);
-    ours_score.add(i, r.status == tracking::TrackStatus::kTracking,
-                   r.status == tracking::TrackStatus::kLost, r.camera_from_object, truth,
+    const edge_tracker::TrackResult r = ours.track(image);
+    ours_score.add(i, r.status == edge_tracker::TrackStatus::kTracking,
+                   r.status == edge_tracker::TrackStatus::kLost, r.camera_from_object, truth,
                    seconds_since(t0), r.reason);
     for (auto& visp : visps) visp->track(i, image, truth);
   }

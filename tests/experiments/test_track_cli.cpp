@@ -69,7 +69,7 @@ class TrackCli : public ::testing::Test {
     if (model.empty()) model = source_path("deploy/models/ship_part.obj");
     if (camera.empty()) camera = source_path("deploy/config/eye_camera.yaml");
     if (images.empty()) images = (folder_ / "images").string();
-    return bin_dir() + "/vigor-track --model " + model + " --camera " + camera +
+    return bin_dir() + "/vigor_track --model " + model + " --camera " + camera +
            " --init-pose " + pose + " --images " + images + " " + extra;
   }
   std::vector<std::vector<std::string>> read_csv(const fs::path& file) const {
@@ -164,7 +164,7 @@ TEST_F(TrackCli, BadInputExitsTwoNamingTheCulprit) {
       run_process(command(pose_arguments(), "2>&1", bad_model.string()));
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("bad.obj"), std::string::npos) << run.output;
-  const ProcessResult help = run_process(bin_dir() + "/vigor-track --help");
+  const ProcessResult help = run_process(bin_dir() + "/vigor_track --help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.output.find("--init-pose"), std::string::npos);
 }

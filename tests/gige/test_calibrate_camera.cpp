@@ -10,13 +10,13 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <vigor/calibrate/chessboard_calibration.hpp>
+#include <vigor/calibration_tool/chessboard_calibration.hpp>
 #include <vigor/geometry/camera_model.hpp>
 
 namespace {
 
-using vigor::calibrate::CalibrationOptions;
-using vigor::calibrate::ChessboardSpec;
+using vigor::calibration_tool::CalibrationOptions;
+using vigor::calibration_tool::ChessboardSpec;
 
 constexpr int kWidth = 640, kHeight = 480;
 constexpr int kSupersample = 2;  // render at 2x and average down: anti-aliased edges
@@ -123,8 +123,8 @@ TEST(CalibrateCamera, RecoversAKnownCameraFromSyntheticViews) {
   options.board = board;
   int progress_lines = 0;
   const auto result =
-      vigor::calibrate::calibrate(views.images, views.names, options,
-                                  [&](const vigor::calibrate::ViewResult&, int index, int total) {
+      vigor::calibration_tool::calibrate(views.images, views.names, options,
+                                  [&](const vigor::calibration_tool::ViewResult&, int index, int total) {
                                     EXPECT_EQ(index, progress_lines);
                                     EXPECT_EQ(total, static_cast<int>(views.images.size()));
                                     ++progress_lines;
@@ -163,16 +163,16 @@ TEST(CalibrateCamera, FolderToCameraInfoYaml) {
 
   CalibrationOptions options;
   options.board = board;
-  std::vector<vigor::calibrate::ViewResult> seen;
-  const auto result = vigor::calibrate::calibrate_folder(
+  std::vector<vigor::calibration_tool::ViewResult> seen;
+  const auto result = vigor::calibration_tool::calibrate_folder(
       folder.string(), options,
-      [&](const vigor::calibrate::ViewResult& view, int, int) { seen.push_back(view); });
+      [&](const vigor::calibration_tool::ViewResult& view, int, int) { seen.push_back(view); });
   ASSERT_EQ(seen.size(), views.images.size() + 1);
   EXPECT_FALSE(seen.back().found);
   EXPECT_NE(seen.back().problem.find("no 9x6 chessboard"), std::string::npos);
 
   const std::string yaml = (folder / "camera_info.yaml").string();
-  vigor::calibrate::save_calibration(yaml, result, "test_camera");
+  vigor::calibration_tool::save_calibration(yaml, result, "test_camera");
   const auto loaded = vigor::geometry::load_camera_info_yaml(yaml);
   EXPECT_EQ(loaded.width, kWidth);
   EXPECT_EQ(loaded.height, kHeight);
@@ -192,7 +192,7 @@ TEST(CalibrateCamera, TooFewViewsIsAnError) {
   CalibrationOptions options;
   options.board = board;
   try {
-    vigor::calibrate::calibrate(views.images, views.names, options);
+    vigor::calibration_tool::calibrate(views.images, views.names, options);
     FAIL() << "calibrated from 3 views";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("found in 3 of 3 images, at least 5"), std::string::npos)

@@ -1,17 +1,17 @@
 #include <gtest/gtest.h>
 
-#include <vigor/gige/camera_config.hpp>
+#include <vigor/camera_gige/camera_config.hpp>
 #include <vigor/gige_sim/simulated_camera.hpp>
 #include <vigor/runtime/parameters.hpp>
 
 namespace {
 
-using vigor::gige::CameraConfig;
+using vigor::camera_gige::CameraConfig;
 
 TEST(CameraConfig, LoadsEveryDeclaredKey) {
   CameraConfig c;
   vigor::runtime::Parameters p("camera_gige");
-  vigor::gige::declare_parameters(p, c);
+  vigor::camera_gige::declare_parameters(p, c);
   p.load_string(R"(
 device: GV01
 pixel_format: BayerRG8
@@ -51,7 +51,7 @@ capture: {buffer_count: 16, frame_timeout_s: 0.5, reconnect_interval_s: 0.25, cl
 TEST(CameraConfig, OutOfRangeValueNamesTheKey) {
   CameraConfig c;
   vigor::runtime::Parameters p("camera_gige");
-  vigor::gige::declare_parameters(p, c, "camera.");
+  vigor::camera_gige::declare_parameters(p, c, "camera.");
   try {
     p.set_override("camera.capture.buffer_count=1");
     FAIL() << "buffer_count=1 accepted";

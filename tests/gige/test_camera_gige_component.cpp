@@ -28,8 +28,8 @@ namespace {
 
 using namespace std::chrono_literals;
 using namespace vigor;
-using vigor::gige::testing::fake_camera;
-using vigor::gige::testing::FakeCameraProcess;
+using vigor::camera_gige::testing::fake_camera;
+using vigor::camera_gige::testing::FakeCameraProcess;
 using vigor::test::eventually;
 
 constexpr const char* kName = "camera_gige_under_test";

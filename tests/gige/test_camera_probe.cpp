@@ -1,4 +1,4 @@
-// vigor-camera-probe as an integrator runs it: exit codes and what it prints.
+// vigor_camera_probe as an integrator runs it: exit codes and what it prints.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -13,9 +13,9 @@
 
 namespace {
 
-using vigor::gige::testing::bin_path;
-using vigor::gige::testing::fake_camera;
-using vigor::gige::testing::FakeCameraProcess;
+using vigor::camera_gige::testing::bin_path;
+using vigor::camera_gige::testing::fake_camera;
+using vigor::camera_gige::testing::FakeCameraProcess;
 
 struct Run {
   int exit_code = -1;
@@ -34,7 +34,7 @@ std::string slurp(const std::string& path) {
 Run probe(const std::string& args) {
   const std::string err = testing::TempDir() + "vigor_probe_" + std::to_string(getpid()) + ".err";
   const vigor::test::CommandResult run =
-      vigor::test::run_shell(bin_path("vigor-camera-probe") + " " + args + " 2>" + err);
+      vigor::test::run_shell(bin_path("vigor_camera_probe") + " " + args + " 2>" + err);
   Run r;
   r.exit_code = run.exit_code();
   r.out = run.output;

@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <random>
-#include <vigor/gige/clock_offset.hpp>
+#include <vigor/camera_gige/clock_offset.hpp>
 
 namespace {
 
-using vigor::gige::ClockOffsetEstimator;
+using vigor::camera_gige::ClockOffsetEstimator;
 constexpr std::int64_t kMs = 1'000'000;
 
 TEST(ClockOffset, JitterDoesNotMoveTheEstimate) {

@@ -6,7 +6,7 @@
 #include <atomic>
 #include <thread>
 #include <tuple>
-#include <vigor/gige/gige_camera.hpp>
+#include <vigor/camera_gige/gige_camera.hpp>
 #include <vigor/gige_sim/test_pattern.hpp>
 
 #include "fake_camera_process.hpp"
@@ -15,12 +15,12 @@
 namespace {
 
 using namespace std::chrono_literals;
-using vigor::gige::CameraConfig;
-using vigor::gige::FrameView;
-using vigor::gige::GigeCamera;
-using vigor::gige::testing::fake_camera;
-using vigor::gige::testing::FakeCameraProcess;
-using vigor::gige::testing::FrameCollector;
+using vigor::camera_gige::CameraConfig;
+using vigor::camera_gige::FrameView;
+using vigor::camera_gige::GigeCamera;
+using vigor::camera_gige::testing::fake_camera;
+using vigor::camera_gige::testing::FakeCameraProcess;
+using vigor::camera_gige::testing::FrameCollector;
 
 CameraConfig config_for(const std::string& device) {
   CameraConfig c;
@@ -254,7 +254,7 @@ TEST(GigeCapture, UnknownDeviceIsAnErrorNamingIt) {
     try {
       GigeCamera camera(config_for(device));
       FAIL() << device << " opened";
-    } catch (const vigor::gige::DeviceError& e) {
+    } catch (const vigor::camera_gige::DeviceError& e) {
       EXPECT_NE(std::string(e.what()).find(device), std::string::npos) << e.what();
     }
   }
@@ -280,7 +280,7 @@ TEST(GigeCapture, FeatureErrorsNameTheFeatureAndTheValue) {
     try {
       GigeCamera camera(config);
       ADD_FAILURE() << test.feature << " = " << test.value << " accepted";
-    } catch (const vigor::gige::FeatureError& e) {
+    } catch (const vigor::camera_gige::FeatureError& e) {
       EXPECT_EQ(e.feature(), test.feature) << e.what();
       EXPECT_EQ(e.value(), test.value) << e.what();
       EXPECT_NE(std::string(e.what()).find(test.feature), std::string::npos) << e.what();

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vigor/gige/gige_camera.hpp>
+#include <vigor/camera_gige/gige_camera.hpp>
 #include <vigor/gige_sim/simulated_camera.hpp>
 #include <vigor/gige_sim/test_pattern.hpp>
 
@@ -13,10 +13,10 @@
 namespace {
 
 using namespace std::chrono_literals;
-using vigor::gige::CameraConfig;
-using vigor::gige::FrameView;
-using vigor::gige::GigeCamera;
-using vigor::gige::testing::FrameCollector;
+using vigor::camera_gige::CameraConfig;
+using vigor::camera_gige::FrameView;
+using vigor::camera_gige::GigeCamera;
+using vigor::camera_gige::testing::FrameCollector;
 using vigor::gige_sim::SimulatedCameraConfig;
 using vigor::gige_sim::SimulatedGigeCamera;
 
@@ -129,10 +129,10 @@ TEST(GigeSim, RefusesAnAddressItCannotServe) {
 }
 
 TEST(GigeSim, TheProgramServesTheStockPatternLikeTheStockCamera) {
-  auto options = vigor::gige::testing::fake_camera("VIGORPROC");
-  options.program = vigor::gige::testing::bin_path("vigor-gige-sim");
+  auto options = vigor::camera_gige::testing::fake_camera("VIGORPROC");
+  options.program = vigor::camera_gige::testing::bin_path("gige_sim");
   options.extra_args = {"--width", "512", "--height", "512", "--frame-rate", "25"};
-  vigor::gige::testing::FakeCameraProcess fake(options);
+  vigor::camera_gige::testing::FakeCameraProcess fake(options);
   CameraConfig config = capture_config();
   config.device = "VIGORPROC";
   GigeCamera camera(config);

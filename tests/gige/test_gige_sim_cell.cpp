@@ -1,5 +1,5 @@
-// vigor-gige-sim --cell: the simulated GigE camera shows the eye-in-hand view of the cell rendered
-// from robot/joint_state, captured here through Aravis' GigE Vision stack (vigor_gige_capture).
+// gige_sim --cell: the simulated GigE camera shows the eye-in-hand view of the cell rendered
+// from robot/joint_state, captured here through Aravis' GigE Vision stack (vigor_camera_gige).
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <thread>
-#include <vigor/gige/gige_camera.hpp>
+#include <vigor/camera_gige/gige_camera.hpp>
 
 #include "fake_camera_process.hpp"
 #include "vigor/kinematics/rx90.hpp"
@@ -19,7 +19,7 @@
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
-#include "vigor/sim/eye_in_hand_view.hpp"
+#include "vigor/sim_camera/eye_in_hand_view.hpp"
 #include "vigor/test/test_env.hpp"
 
 namespace {
@@ -39,8 +39,8 @@ msg::JointState joint_state(const kinematics::JointVector& q) {
 }
 
 TEST(GigeSimCell, FramesAreTheRenderedViewOfTheJoints) {
-  ASSERT_FALSE(gige::testing::gvcp_port_in_use()) << "another camera serves 127.0.0.1";
-  std::vector<std::string> argv = {test::bin("vigor-gige-sim"), "--cell", "-i", "127.0.0.1",
+  ASSERT_FALSE(camera_gige::testing::gvcp_port_in_use()) << "another camera serves 127.0.0.1";
+  std::vector<std::string> argv = {test::bin("gige_sim"), "--cell", "-i", "127.0.0.1",
                                    "-s", "VIGORCELL", "--frame-rate", "20", "--name",
                                    "gige_sim_cell", "--domain", std::to_string(test::domain_id())};
   for (const auto& s : kViewSettings) {
@@ -48,8 +48,8 @@ TEST(GigeSimCell, FramesAreTheRenderedViewOfTheJoints) {
     argv.push_back(s);
   }
   runtime::ChildProcess sim(runtime::ProcessSpec{argv, {}, {}, {}});
-  ASSERT_TRUE(eventually([] { return gige::testing::gvcp_port_in_use(); }, 20s))
-      << "vigor-gige-sim --cell did not start serving";
+  ASSERT_TRUE(eventually([] { return camera_gige::testing::gvcp_port_in_use(); }, 20s))
+      << "gige_sim --cell did not start serving";
 
   runtime::Participant participant(
       runtime::ParticipantOptions{"gige_sim_cell_test", test::domain_id(), "", "vigor_participant"});
@@ -68,13 +68,13 @@ TEST(GigeSimCell, FramesAreTheRenderedViewOfTheJoints) {
     return health->severity();
   };
 
-  gige::CameraConfig config;
+  camera_gige::CameraConfig config;
   config.device = "127.0.0.1";
   config.packet_size = 8192;
-  gige::GigeCamera camera(config);
+  camera_gige::GigeCamera camera(config);
   std::vector<cv::Mat> black, rendered;
   bool joints_sent = false;
-  camera.start([&](const gige::FrameView& f) {
+  camera.start([&](const camera_gige::FrameView& f) {
     const cv::Mat view(f.height, f.width, CV_8UC1, const_cast<std::uint8_t*>(f.data), f.stride);
     std::lock_guard lock(mutex);
     if (!joints_sent) {
@@ -120,11 +120,11 @@ TEST(GigeSimCell, FramesAreTheRenderedViewOfTheJoints) {
   ASSERT_TRUE(enough);
   EXPECT_TRUE(healthy);
 
-  sim::CellViewConfig c;
+  sim_camera::CellViewConfig c;
   runtime::Parameters p("reference");
   c.declare(p);
   for (const auto& s : kViewSettings) p.set_override(s);
-  sim::EyeInHandView reference = sim::EyeInHandView::from_config(c);
+  sim_camera::EyeInHandView reference = sim_camera::EyeInHandView::from_config(c);
   const cv::Mat expected = reference.render(q, 0.0);
   // The first frames may still be black or show the joints' arrival; the last ones must match.
   int matching = 0;

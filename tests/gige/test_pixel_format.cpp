@@ -1,11 +1,11 @@
 #include <arv.h>
 #include <gtest/gtest.h>
 
-#include <vigor/gige/pixel_format.hpp>
+#include <vigor/camera_gige/pixel_format.hpp>
 
 namespace {
 
-using vigor::gige::find_pixel_format;
+using vigor::camera_gige::find_pixel_format;
 
 TEST(PixelFormat, GenicamNamesMapToRosEncodings) {
   const std::pair<const char*, const char*> expected[] = {{"Mono8", "mono8"},

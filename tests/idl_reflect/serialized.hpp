@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "roundtrip_types.hpp"
-#include "vigor/reflect/decode.hpp"
+#include "vigor/idl_reflect/decode.hpp"
 
 namespace vigor::test {
 
 using Bytes = std::vector<uint8_t>;
-using vigor::reflect::Json;
+using vigor::idl_reflect::Json;
 
 // Little endian through the PubSubType, exactly as a DataWriter serializes.
 template <class Msg>

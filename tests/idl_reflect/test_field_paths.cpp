@@ -4,9 +4,9 @@
 #include <vigor_msgs/idl_schemas.hpp>
 
 #include "serialized.hpp"
-#include "vigor/reflect/field_path.hpp"
+#include "vigor/idl_reflect/field_path.hpp"
 
-using namespace vigor::reflect;
+using namespace vigor::idl_reflect;
 
 namespace {
 

@@ -7,10 +7,10 @@
 
 #include <random>
 
-#include "vigor/reflect/decode.hpp"
-#include "vigor/reflect/field_path.hpp"
+#include "vigor/idl_reflect/decode.hpp"
+#include "vigor/idl_reflect/field_path.hpp"
 
-using namespace vigor::reflect;
+using namespace vigor::idl_reflect;
 
 namespace {
 

@@ -8,14 +8,14 @@ vigor_add_gtest(test_mcap_write_errors SOURCES test_write_errors.cpp DEPS vigor_
 
 # Independent check with Foxglove's npm readers (node + npm registry; skips without node).
 vigor_add_gtest(test_mcap_node_check SOURCES test_node_check.cpp
-  DEPS vigor_mcap vigor_process vigor_test_support nlohmann_json::nlohmann_json
+  DEPS vigor_mcap vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 600)
 target_compile_definitions(test_mcap_node_check PRIVATE
   VIGOR_MCAP_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   VIGOR_MCAP_NPM_DIR="${CMAKE_CURRENT_BINARY_DIR}/mcap-npm")
 
 vigor_add_gtest(test_bag_cli SOURCES test_bag_cli.cpp
-  DEPS vigor_bag_core nlohmann_json::nlohmann_json LABELS unit)
+  DEPS vigor_recorder_bag nlohmann_json::nlohmann_json LABELS unit)
 
 if(VIGOR_BUILD_BENCHMARKS)
   vigor_add_executable(vigor_bench_mcap_write SOURCES bench_mcap_write.cpp DEPS vigor_mcap)

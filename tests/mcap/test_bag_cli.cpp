@@ -1,4 +1,4 @@
-// `vigor bag info` / `vigor bag recover` through run_bag_command(), as the vigor-bag executable
+// `vigor bag info` / `vigor bag recover` through run_bag_command(), as the vigor_bag executable
 // runs them.
 
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@ struct Output {
 };
 
 Output bag(std::vector<std::string> args) {
-  args.insert(args.begin(), "vigor-bag");
+  args.insert(args.begin(), "vigor_bag");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   std::ostringstream out;

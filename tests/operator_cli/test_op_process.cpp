@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <mutex>
 
-#include "vigor/operator/stored_positions.hpp"
+#include "vigor/operator_tool/stored_positions.hpp"
 #include "vigor/runtime/process.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
@@ -19,7 +19,7 @@ namespace {
 using namespace std::chrono_literals;
 
 runtime::ExitStatus run_op(const std::vector<std::string>& args, std::string* output) {
-  std::vector<std::string> argv = {test::bin("vigor-op"), "--domain",
+  std::vector<std::string> argv = {test::bin("vigor_op"), "--domain",
                                    std::to_string(test::domain_id())};
   argv.insert(argv.end(), args.begin(), args.end());
   auto mutex = std::make_shared<std::mutex>();
@@ -69,7 +69,7 @@ TEST(OperatorCli, StoresThePositionAndMovesBackToItByName) {
   std::string out;
   auto status = run_op({"store-position", "weld_start", "--positions", file}, &out);
   EXPECT_TRUE(status.success()) << out;
-  const auto stored = op::StoredPositions::load(file).get("weld_start");
+  const auto stored = operator_tool::StoredPositions::load(file).get("weld_start");
   for (size_t i = 0; i < 6; ++i) EXPECT_EQ(stored[i], q[i]);
 
   out.clear();

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <fstream>
 
-#include "vigor/operator/stored_positions.hpp"
+#include "vigor/operator_tool/stored_positions.hpp"
 
-namespace vigor::op {
+namespace vigor::operator_tool {
 namespace {
 
 std::string temp_file(const std::string& name) {
@@ -80,4 +80,4 @@ TEST(StoredPositions, MalformedFilesNameTheLine) {
 }
 
 }  // namespace
-}  // namespace vigor::op
+}  // namespace vigor::operator_tool

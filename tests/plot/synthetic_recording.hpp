@@ -12,7 +12,7 @@
 
 #include "vigor/runtime/msg_types.hpp"
 
-namespace vigor::plot::test {
+namespace vigor::plot_tool::test {
 
 // Log time of the first message: every time below is relative to it.
 inline constexpr std::uint64_t kStartNs = 1'700'000'000'000'000'000ull;
@@ -60,4 +60,4 @@ class SyntheticRecording {
   std::uint32_t sequence_ = 0;
 };
 
-}  // namespace vigor::plot::test
+}  // namespace vigor::plot_tool::test

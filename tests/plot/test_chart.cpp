@@ -3,10 +3,10 @@
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
-#include <vigor/plot/chart.hpp>
-#include <vigor/plot/ticks.hpp>
+#include <vigor/plot_tool/chart.hpp>
+#include <vigor/plot_tool/ticks.hpp>
 
-namespace vigor::plot {
+namespace vigor::plot_tool {
 namespace {
 
 TEST(Ticks, NiceStepsCoverTheRange) {
@@ -131,4 +131,4 @@ TEST(Chart, YDownPutsTheFirstRowAtTheTop) {
 }
 
 }  // namespace
-}  // namespace vigor::plot
+}  // namespace vigor::plot_tool

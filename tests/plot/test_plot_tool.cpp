@@ -12,16 +12,16 @@
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
-#include <vigor/convert/convert.hpp>
-#include <vigor/plot/plot_cli.hpp>
-#include <vigor/plot/plots.hpp>
-#include <vigor/servo/pose_servo_law.hpp>
+#include <vigor/msg_convert/convert.hpp>
+#include <vigor/plot_tool/plot_cli.hpp>
+#include <vigor/plot_tool/plots.hpp>
+#include <vigor/pose_servo/pose_servo_law.hpp>
 
 #include "synthetic_recording.hpp"
 #include "vigor/test/run_command.hpp"
 #include "vigor/test/test_env.hpp"
 
-namespace vigor::plot::test {
+namespace vigor::plot_tool::test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -118,7 +118,7 @@ void write_full_recording(const fs::path& file) {
                         m.header().stamp_ns(image_stamp);
                         m.header().seq(i);
                         m.image_seq(i);
-                        convert::set_pose(m, pose_at(t));
+                        msg_convert::set_pose(m, pose_at(t));
                         const bool lost = i >= kLostFrom && i < kLostTo;
                         m.status(lost ? msg::TRACKING_LOST : msg::TRACKING_OK);
                         if (lost) m.reason("too few nodes matched");
@@ -231,7 +231,7 @@ struct CommandOutput {
 };
 
 CommandOutput run_plot(std::vector<std::string> args) {
-  args.insert(args.begin(), "vigor-plot");
+  args.insert(args.begin(), "vigor_plot");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   std::ostringstream out, err;
@@ -352,7 +352,7 @@ TEST_F(PlotTool, Fig7ShowsTheJointStepAndTheFaultOnTheTimeAxis) {
   const Axes& translation = result.axes[1];
   const Axes& rotation = result.axes[2];
   for (double t : {0.52, 2.52, 4.52}) {
-    const servo::PoseError e = servo::pose_error(pose_at(t), pose_at(kDuration));
+    const pose_servo::PoseError e = pose_servo::pose_error(pose_at(t), pose_at(kDuration));
     EXPECT_TRUE(near_colour(image, translation.to_px_x(t),
                             translation.to_px_y(e.translation_m() * 1e3), palette(0), 2))
         << t;
@@ -459,7 +459,7 @@ TEST(PlotToolReports, BadFilesAndHelp) {
 
 TEST_F(PlotTool, TheProgramIsWiredToTheCommand) {
   const fs::path out = dir_ / "program";
-  const std::string command = vigor::test::bin("vigor-plot") + " '" + file_.string() + "' --out '" +
+  const std::string command = vigor::test::bin("vigor_plot") + " '" + file_.string() + "' --out '" +
                               out.string() + "' --only latency 2>/dev/null";
   const vigor::test::CommandResult run = vigor::test::run_shell(command);
   const std::string& output = run.output;
@@ -470,4 +470,4 @@ TEST_F(PlotTool, TheProgramIsWiredToTheCommand) {
 }
 
 }  // namespace
-}  // namespace vigor::plot::test
+}  // namespace vigor::plot_tool::test

@@ -1,6 +1,6 @@
 #pragma once
 // What the recorder tests share: the lines child processes print, a fresh directory per test,
-// publishers and vigor-record started on the test's domain (and waited for until they record),
+// publishers and vigor_record started on the test's domain (and waited for until they record),
 // the schemas a file stores, parsed for decoding, and payloads serialized as a DataWriter does.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -17,7 +17,7 @@
 #include <vector>
 #include <vigor/mcap/reader.hpp>
 
-#include "vigor/reflect/schema.hpp"
+#include "vigor/idl_reflect/schema.hpp"
 #include "vigor/runtime/msg_types.hpp"
 #include "vigor/runtime/process.hpp"
 #include "vigor/test/output_lines.hpp"
@@ -42,7 +42,7 @@ inline std::unique_ptr<ChildProcess> start(std::vector<std::string> argv, Lines&
   return std::make_unique<ChildProcess>(ProcessSpec{std::move(argv), {}, out.sink(), {}});
 }
 
-// Whether the vigor-record printing into `out` subscribed to every one of `topics` (it says
+// Whether the vigor_record printing into `out` subscribed to every one of `topics` (it says
 // "recording T (type)" for each) within `timeout`.
 inline bool wait_recording(Lines& out, const std::vector<std::string>& topics,
                            std::chrono::seconds timeout) {
@@ -75,7 +75,7 @@ class TempDirTest : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-// vigor_test_topic_publisher processes (stopped when the test ends) and vigor-record, all on
+// vigor_test_topic_publisher processes (stopped when the test ends) and vigor_record, all on
 // this test's domain.
 class RecorderTest : public TempDirTest {
  protected:
@@ -95,11 +95,11 @@ class RecorderTest : public TempDirTest {
               publisher_output_));
   }
 
-  // Starts vigor-record with `args` on this test's domain and waits (up to 30 s) until it
+  // Starts vigor_record with `args` on this test's domain and waits (up to 30 s) until it
   // subscribed to every topic in `expect`.
   std::unique_ptr<ChildProcess> start_recorder(std::vector<std::string> args, Lines& out,
                                                const std::vector<std::string>& expect) {
-    args.insert(args.begin(), ::vigor::test::bin("vigor-record"));
+    args.insert(args.begin(), ::vigor::test::bin("vigor_record"));
     args.insert(args.end(), {"--domain", domain()});
     auto recorder = start(std::move(args), out);
     EXPECT_TRUE(wait_recording(out, expect, std::chrono::seconds(30))) << out.dump();
@@ -113,11 +113,11 @@ class RecorderTest : public TempDirTest {
   std::string publisher_name_;
 };
 
-// The schemas stored in the file, by schema id, parsed for vigor::reflect::decode.
-inline std::map<std::uint16_t, reflect::Schema> parse_schemas(const mcap::McapReader& reader) {
-  std::map<std::uint16_t, reflect::Schema> parsed;
+// The schemas stored in the file, by schema id, parsed for vigor::idl_reflect::decode.
+inline std::map<std::uint16_t, idl_reflect::Schema> parse_schemas(const mcap::McapReader& reader) {
+  std::map<std::uint16_t, idl_reflect::Schema> parsed;
   for (const auto& [id, s] : reader.schemas()) {
-    parsed.emplace(id, reflect::Schema::parse(std::string(s.data.begin(), s.data.end()), s.name));
+    parsed.emplace(id, idl_reflect::Schema::parse(std::string(s.data.begin(), s.data.end()), s.name));
   }
   return parsed;
 }

@@ -37,16 +37,16 @@ TEST(TopicFilter, TopicsAndExcludesAreGlobs) {
 }
 
 TEST(QosMetadata, RoundTripsThroughChannelMetadata) {
-  vigor::raw::TopicInfo topic;
+  vigor::dds_raw::TopicInfo topic;
   topic.name = "robot/status";
   topic.type_name = "vigor::msg::RobotStatus";
-  vigor::raw::EndpointInfo w;
+  vigor::dds_raw::EndpointInfo w;
   w.reliable = false;
-  w.durability = vigor::raw::Durability::kVolatile;
+  w.durability = vigor::dds_raw::Durability::kVolatile;
   w.deadline_ns = 20'000'000;
   topic.writers.push_back(w);
   w.reliable = true;
-  w.durability = vigor::raw::Durability::kTransientLocal;
+  w.durability = vigor::dds_raw::Durability::kTransientLocal;
   w.deadline_ns = 10'000'000;
   topic.writers.push_back(w);
   const auto md = qos_metadata(topic);
@@ -56,7 +56,7 @@ TEST(QosMetadata, RoundTripsThroughChannelMetadata) {
   EXPECT_EQ(md.at("dds_type"), "vigor::msg::RobotStatus");
   const auto e = endpoint_from_metadata(md, "x", "T", "f.mcap");
   EXPECT_TRUE(e.reliable);
-  EXPECT_EQ(e.durability, vigor::raw::Durability::kTransientLocal);
+  EXPECT_EQ(e.durability, vigor::dds_raw::Durability::kTransientLocal);
   EXPECT_EQ(e.deadline_ns, 10'000'000);
   EXPECT_FALSE(e.keyed);
   try {
@@ -119,10 +119,10 @@ TEST(PlayPlan, RemapSyntax) {
 }
 
 TEST(CommandPolicy, GatewayIsSeenByParticipantName) {
-  vigor::raw::TopicInfo t;
+  vigor::dds_raw::TopicInfo t;
   t.name = "robot/cmd_screw";
   t.type_name = "vigor::msg::VelocityScrew";
-  vigor::raw::EndpointInfo r;
+  vigor::dds_raw::EndpointInfo r;
   r.participant_name = "pose_servo_monitor";
   r.topic_name = t.name;
   t.readers.push_back(r);

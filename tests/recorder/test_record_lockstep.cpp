@@ -4,9 +4,9 @@
 //
 // Live: sim_camera (5 Hz, slow enough that the tracker never drops an image) renders the cell
 // for joint states this test publishes (the RX90 ready pose, wrist turning slowly), edge_tracker
-// tracks, vigor-record records everything. Replay: the live tracker is gone; a fresh
+// tracks, vigor_record records everything. Replay: the live tracker is gone; a fresh
 // edge_tracker with the same parameters gets the recorded images from `vigor play --lockstep`,
-// a second vigor-record keeps its poses. Every replayed pose must equal the live one, field by
+// a second vigor_record keeps its poses. Every replayed pose must equal the live one, field by
 // field (exact double equality).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -18,9 +18,9 @@
 
 #include "recorder_test_support.hpp"
 #include "vigor/kinematics/rx90.hpp"
-#include "vigor/raw/topic_graph.hpp"
-#include "vigor/reflect/decode.hpp"
-#include "vigor/reflect/schema.hpp"
+#include "vigor/dds_raw/topic_graph.hpp"
+#include "vigor/idl_reflect/decode.hpp"
+#include "vigor/idl_reflect/schema.hpp"
 #include "vigor/runtime/process.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/time.hpp"
@@ -75,7 +75,7 @@ vigor::msg::JointState joint_state(double t_s) {
 
 // Decoded with the schema stored in the file, keyed by a sequence field.
 struct Decoded {
-  std::map<std::uint64_t, vigor::reflect::Json> by_seq;
+  std::map<std::uint64_t, vigor::idl_reflect::Json> by_seq;
   std::map<std::uint64_t, std::vector<std::uint8_t>> payload;
 };
 
@@ -87,7 +87,7 @@ Decoded read_topic(const fs::path& file, const std::string& topic, const std::st
   filter.topics = {topic};
   auto cursor = reader.messages(filter);
   while (auto v = cursor.next()) {
-    auto j = vigor::reflect::decode(parsed.at(v->schema->id), v->schema->name, v->message.data);
+    auto j = vigor::idl_reflect::decode(parsed.at(v->schema->id), v->schema->name, v->message.data);
     const std::uint64_t seq = seq_field == "header.seq" ? j["header"]["seq"].get<std::uint64_t>()
                                                         : j[seq_field].get<std::uint64_t>();
     EXPECT_FALSE(out.by_seq.count(seq)) << topic << ": " << seq_field << " " << seq << " twice";
@@ -115,7 +115,7 @@ TEST_F(RecordLockstep, ReplayReproducesEveryLivePose) {
              "--set", "rate_hz=" + std::to_string(kCameraRateHz), "--set", "latency_ms=20"},
             camera_out);
   auto recorder =
-      start({vigor::test::bin("vigor-record"), "--domain", domain(), "-o", live_file.string()},
+      start({vigor::test::bin("vigor_record"), "--domain", domain(), "-o", live_file.string()},
             recorder_out);
   ASSERT_TRUE(wait_recording(recorder_out, {"camera/eye/image", "tracker/pose"}, 60s))
       << recorder_out.dump();
@@ -123,7 +123,7 @@ TEST_F(RecordLockstep, ReplayReproducesEveryLivePose) {
   // The images must reach the tracker and the recorder from the first one on: no joint state
   // (hence no image) until both read camera/eye/image.
   {
-    vigor::raw::TopicGraph graph(vigor::runtime::ParticipantOptions{
+    vigor::dds_raw::TopicGraph graph(vigor::runtime::ParticipantOptions{
         "lockstep_test_graph", vigor::test::domain_id(), "", "vigor_participant"});
     ASSERT_TRUE(vigor::test::eventually(
         [&] {
@@ -187,12 +187,12 @@ TEST_F(RecordLockstep, ReplayReproducesEveryLivePose) {
   // ---- Replay into a fresh tracker ----------------------------------------------------------
   Lines fresh_out, replay_recorder_out, play_out;
   auto fresh = start(tracker_command("edge_tracker"), fresh_out);
-  auto replay_recorder = start({vigor::test::bin("vigor-record"), "--domain", domain(), "-o",
+  auto replay_recorder = start({vigor::test::bin("vigor_record"), "--domain", domain(), "-o",
                                 replay_file.string(), "--topics", "tracker/pose"},
                                replay_recorder_out);
   ASSERT_TRUE(wait_recording(replay_recorder_out, {"tracker/pose"}, 60s))
       << replay_recorder_out.dump();
-  ChildProcess play(ProcessSpec{{vigor::test::bin("vigor-play"), live_file.string(), "--domain",
+  ChildProcess play(ProcessSpec{{vigor::test::bin("vigor_play"), live_file.string(), "--domain",
                                  domain(), "--lockstep", "--wait-for-readers", "30"},
                                 {},
                                 play_out.sink(),

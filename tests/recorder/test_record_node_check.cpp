@@ -1,4 +1,4 @@
-// Independent check: a file vigor-record made from a live publisher is read by Foxglove's
+// Independent check: a file vigor_record made from a live publisher is read by Foxglove's
 // @mcap/core (stream and indexed readers, CRCs) and every message decoded by
 // @foxglove/omgidl-serialization from the schema in the file (tests/mcap/check_mcap.mjs).
 #include <gtest/gtest.h>
@@ -53,7 +53,7 @@ TEST(RecordNodeCheck, FoxgloveReadersDecodeARecording) {
                                   "20"},
                                  {}, sink, {}});
   ChildProcess recorder(ProcessSpec{
-      {vigor::test::bin("vigor-record"), "--domain", domain, "-o", file.string(), "--compression",
+      {vigor::test::bin("vigor_record"), "--domain", domain, "-o", file.string(), "--compression",
        "lz4"},
       {}, sink, {}});
   ASSERT_TRUE(vigor::test::eventually(

@@ -1,4 +1,4 @@
-// vigor-record and vigor-play against publishers in other processes: what is recorded has the
+// vigor_record and vigor_play against publishers in other processes: what is recorded has the
 // right topics, types, counts and field values; kill -9 leaves the closed chunks readable and
 // recoverable; a replay reaches a typed subscriber with the recorded content; robot commands
 // are not replayed without --allow-commands, nor onto a domain with a live robot_gateway.
@@ -17,8 +17,8 @@
 
 #include "recorder_test_support.hpp"
 #include "roundtrip_types.hpp"
-#include "vigor/reflect/decode.hpp"
-#include "vigor/reflect/schema.hpp"
+#include "vigor/idl_reflect/decode.hpp"
+#include "vigor/idl_reflect/schema.hpp"
 #include "vigor/runtime/process.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/test/test_env.hpp"
@@ -45,7 +45,7 @@ class RecordPlay : public RecorderTest {
 
 struct Recorded {
   std::string type;
-  std::vector<vigor::reflect::Json> values;
+  std::vector<vigor::idl_reflect::Json> values;
   std::vector<vigor::mcap::Message> meta;  // data not kept
 };
 
@@ -59,7 +59,7 @@ std::map<std::string, Recorded> decode_all(const fs::path& file) {
     Recorded& r = out[v->channel->topic];
     r.type = v->schema->name;
     r.values.push_back(
-        vigor::reflect::decode(parsed.at(v->schema->id), v->schema->name, v->message.data));
+        vigor::idl_reflect::decode(parsed.at(v->schema->id), v->schema->name, v->message.data));
     auto m = v->message;
     m.data = {};
     r.meta.push_back(m);
@@ -86,7 +86,7 @@ TEST_F(RecordPlay, RecordsTopicsTypesAndDecodableSamples) {
 
   Lines info;
   ASSERT_TRUE(
-      run_tool({vigor::test::bin("vigor-bag"), "info", "--json", file.string()}, info).success())
+      run_tool({vigor::test::bin("vigor_bag"), "info", "--json", file.string()}, info).success())
       << info.dump();
   const auto j = nlohmann::json::parse(info.dump());
   std::map<std::string, nlohmann::json> by_topic;
@@ -158,7 +158,7 @@ TEST_F(RecordPlay, KillNineKeepsClosedChunksAndRecoverIndexesThem) {
   const fs::path fixed = dir_ / "k_fixed.mcap";
   Lines rec;
   ASSERT_TRUE(
-      run_tool({vigor::test::bin("vigor-bag"), "recover", file.string(), fixed.string()}, rec)
+      run_tool({vigor::test::bin("vigor_bag"), "recover", file.string(), fixed.string()}, rec)
           .success())
       << rec.dump();
   vigor::mcap::McapReader reader(fixed);
@@ -199,7 +199,7 @@ TEST_F(RecordPlay, PlayReachesATypedSubscriberWithTheRecordedContent) {
 
   Lines play;
   ASSERT_TRUE(
-      run_tool({vigor::test::bin("vigor-play"), file.string(), "--domain", domain(), "--remap",
+      run_tool({vigor::test::bin("vigor_play"), file.string(), "--domain", domain(), "--remap",
                 "rec/p/pose:=rec/p/replayed", "--wait-for-readers", "20", "--rate", "2"},
                play)
           .success())
@@ -223,7 +223,7 @@ TEST_F(RecordPlay, PlayReachesATypedSubscriberWithTheRecordedContent) {
 
 namespace {
 
-// A recording of one robot/cmd_screw sample, written as vigor-record would.
+// A recording of one robot/cmd_screw sample, written as vigor_record would.
 void write_screw_recording(const fs::path& file) {
   vigor::msg::VelocityScrew screw = vigor::test::sample_velocity_screw();
   vigor::msg::VelocityScrewPubSubType support;
@@ -251,7 +251,7 @@ TEST_F(RecordPlay, PlayRefusesRobotCommands) {
   write_screw_recording(file);
   const auto play = [&](std::vector<std::string> extra, Lines& out) {
     std::vector<std::string> args{
-        vigor::test::bin("vigor-play"), file.string(), "--domain", domain(),
+        vigor::test::bin("vigor_play"), file.string(), "--domain", domain(),
         "--wait-for-readers",           "10"};
     args.insert(args.end(), extra.begin(), extra.end());
     return run_tool(args, out);
@@ -301,7 +301,7 @@ TEST_F(RecordPlay, WriteErrorStopsCleanlyWithAValidFile) {
   const fs::path file = dir_ / "f.mcap";
   Lines out;
   // 3000 KiB: a few 1 s chunks of uncompressed 3 KB images, then the limit.
-  const std::string command = "ulimit -f 3000; exec " + vigor::test::bin("vigor-record") +
+  const std::string command = "ulimit -f 3000; exec " + vigor::test::bin("vigor_record") +
                               " --domain " + domain() + " -o " + file.string() +
                               " --compression none --duration 60";
   const auto status = run_tool({"/bin/sh", "-c", command}, out, 90s);

@@ -1,4 +1,4 @@
-// vigor-record against publishers in other processes: a normal recording ends with its loss
+// vigor_record against publishers in other processes: a normal recording ends with its loss
 // report in MCAP Metadata, shown by `vigor bag info`; in snapshot mode (--snapshot N) nothing is
 // written until SIGUSR1 or a new stop reason on robot/status, and then the file holds the last
 // N seconds (and nothing older), with schemas, readable and verified.
@@ -90,13 +90,13 @@ TEST_F(RecordSnapshot, FileEndsWithTheLossReportThatBagInfoShows) {
 
   Lines info;
   ChildProcess bag(ProcessSpec{
-      {vigor::test::bin("vigor-bag"), "info", "--json", file.string()}, {}, info.sink(), {}});
+      {vigor::test::bin("vigor_bag"), "info", "--json", file.string()}, {}, info.sink(), {}});
   ASSERT_TRUE(bag.wait_for(30s).value_or(ExitStatus{}).success()) << info.dump();
   const auto j = nlohmann::json::parse(info.dump());
   EXPECT_EQ(j["lost_samples"]["snap/l/pose"].get<std::uint64_t>(), lost->at("snap/l/pose"));
   Lines text;
   ChildProcess bag_text(
-      ProcessSpec{{vigor::test::bin("vigor-bag"), "info", file.string()}, {}, text.sink(), {}});
+      ProcessSpec{{vigor::test::bin("vigor_bag"), "info", file.string()}, {}, text.sink(), {}});
   ASSERT_TRUE(bag_text.wait_for(30s).value_or(ExitStatus{}).success()) << text.dump();
   EXPECT_TRUE(text.contains("Lost samples:")) << text.dump();
   EXPECT_FALSE(text.contains("no loss report")) << text.dump();

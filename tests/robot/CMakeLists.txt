@@ -13,19 +13,19 @@ vigor_add_gtest(vigor_test_robot_sim_unit
   LABELS unit safety)
 vigor_add_gtest(vigor_test_robot_sim_tcp
   SOURCES test_robot_sim_tcp.cpp test_robot_sim_process.cpp
-  DEPS vigor_robot_sim vigor_process vigor_test_support Threads::Threads
+  DEPS vigor_robot_sim vigor_runtime_process vigor_test_support Threads::Threads
   LABELS integration safety
   TIMEOUT 120
   RUN_SERIAL)
 vigor_add_gtest(vigor_test_gateway_core
   SOURCES test_screw_mapper.cpp test_motion_guards.cpp test_gateway_core.cpp
           test_gateway_mode_machine.cpp
-  DEPS vigor_gateway_core vigor_geometry ${orocos_kdl_LIBRARIES}
+  DEPS vigor_robot_gateway vigor_geometry ${orocos_kdl_LIBRARIES}
   LABELS unit safety)
 target_include_directories(vigor_test_gateway_core PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 vigor_add_gtest(vigor_test_gateway_link
   SOURCES test_gateway_link.cpp
-  DEPS vigor_gateway_core vigor_robot_sim vigor_test_support Threads::Threads
+  DEPS vigor_robot_gateway vigor_robot_sim vigor_test_support Threads::Threads
   LABELS integration safety
   TIMEOUT 120
   RUN_SERIAL)

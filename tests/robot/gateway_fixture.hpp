@@ -4,10 +4,10 @@
 
 #include <vector>
 
-#include "vigor/gateway/gateway_core.hpp"
+#include "vigor/robot_gateway/gateway_core.hpp"
 #include "vigor/kinematics/rx90.hpp"
 
-namespace vigor::gateway::testing {
+namespace vigor::robot_gateway::testing {
 
 inline GatewayParameters parameters_with(std::initializer_list<const char*> overrides) {
   GatewayParameters g;
@@ -29,7 +29,7 @@ class IdealController {
 
   // One cycle: State out, Command back, integrate it. Returns the command.
   JointVector step() {
-    link::State s;
+    controller_link::State s;
     s.cycle_index = cycle_;
     s.cycle_time_ns = 1'000'000'000ULL + cycle_ * 4'000'000ULL;
     s.status = status;
@@ -38,11 +38,11 @@ class IdealController {
       s.position[static_cast<size_t>(i)] = q_[i];
       s.velocity[static_cast<size_t>(i)] = v_[i];
     }
-    const link::Command c = core_.on_state(++sequence_, s);
+    const controller_link::Command c = core_.on_state(++sequence_, s);
     last_flags = c.flags;
     EXPECT_EQ(c.state_sequence, sequence_);
     JointVector v = Eigen::Map<const JointVector>(c.velocity.data());
-    if (status == link::ControllerStatus::kFaulted || status == link::ControllerStatus::kStopping) {
+    if (status == controller_link::ControllerStatus::kFaulted || status == controller_link::ControllerStatus::kStopping) {
       v.setZero();  // a stopped controller ignores commands
     }
     v_ = v;
@@ -60,7 +60,7 @@ class IdealController {
   const JointVector& q() const { return q_; }
   const JointVector& v() const { return v_; }
 
-  link::ControllerStatus status = link::ControllerStatus::kRunning;
+  controller_link::ControllerStatus status = controller_link::ControllerStatus::kRunning;
   uint32_t faults = 0;
   uint32_t last_flags = 0;
   std::vector<JointVector> history;
@@ -81,4 +81,4 @@ inline ScrewInput camera_screw(double vx, double vy, double vz, double wx, doubl
   return s;
 }
 
-}  // namespace vigor::gateway::testing
+}  // namespace vigor::robot_gateway::testing

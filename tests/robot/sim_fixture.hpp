@@ -7,7 +7,7 @@
 #include <optional>
 #include <thread>
 
-#include "vigor/link/connection.hpp"
+#include "vigor/controller_link/connection.hpp"
 #include "vigor/robot_sim/controller_server.hpp"
 
 namespace vigor::robot_sim::testing {
@@ -42,11 +42,11 @@ class SimThread {
 class TestClient {
  public:
   explicit TestClient(uint16_t port)
-      : connection_(link::connect_tcp("127.0.0.1", port, std::chrono::milliseconds(1000)),
+      : connection_(controller_link::connect_tcp("127.0.0.1", port, std::chrono::milliseconds(1000)),
                     "robot_sim") {}
 
   // The next State (other messages skipped), waiting up to `timeout`.
-  std::optional<std::pair<uint64_t, link::State>> next_state(
+  std::optional<std::pair<uint64_t, controller_link::State>> next_state(
       std::chrono::milliseconds timeout = std::chrono::milliseconds(500)) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline && connection_.open()) {
@@ -54,9 +54,9 @@ class TestClient {
         for (auto& m : connection_.receive(std::chrono::milliseconds(5))) queue_.push_back(m);
       }
       while (!queue_.empty()) {
-        link::Message m = queue_.front();
+        controller_link::Message m = queue_.front();
         queue_.erase(queue_.begin());
-        if (const auto* s = std::get_if<link::State>(&m.payload))
+        if (const auto* s = std::get_if<controller_link::State>(&m.payload))
           return std::make_pair(m.sequence, *s);
       }
     }
@@ -64,13 +64,13 @@ class TestClient {
   }
 
   // The newest State that has arrived (older ones dropped), waiting up to `timeout` for one.
-  std::optional<std::pair<uint64_t, link::State>> latest_state(
+  std::optional<std::pair<uint64_t, controller_link::State>> latest_state(
       std::chrono::milliseconds timeout = std::chrono::milliseconds(500)) {
     auto s = next_state(timeout);
     if (!s) return s;
     for (auto& m : connection_.receive(std::chrono::milliseconds(0))) queue_.push_back(m);
     while (!queue_.empty()) {
-      if (const auto* st = std::get_if<link::State>(&queue_.front().payload)) {
+      if (const auto* st = std::get_if<controller_link::State>(&queue_.front().payload)) {
         s = std::make_pair(queue_.front().sequence, *st);
       }
       queue_.erase(queue_.begin());
@@ -78,21 +78,21 @@ class TestClient {
     return s;
   }
 
-  void answer(uint64_t state_sequence, const link::JointArray& v, uint32_t flags = 0) {
-    link::Command c;
+  void answer(uint64_t state_sequence, const controller_link::JointArray& v, uint32_t flags = 0) {
+    controller_link::Command c;
     c.state_sequence = state_sequence;
     c.velocity = v;
     c.flags = flags;
     connection_.send(c);
   }
 
-  link::Connection& connection() { return connection_; }
+  controller_link::Connection& connection() { return connection_; }
 
  private:
-  link::Connection connection_;
-  std::vector<link::Message> queue_;
+  controller_link::Connection connection_;
+  std::vector<controller_link::Message> queue_;
 };
 
-inline link::JointArray joint1(double v) { return {v, 0, 0, 0, 0, 0}; }
+inline controller_link::JointArray joint1(double v) { return {v, 0, 0, 0, 0, 0}; }
 
 }  // namespace vigor::robot_sim::testing

@@ -8,7 +8,7 @@ namespace vigor::robot_sim {
 namespace {
 
 using kinematics::JointVector;
-using link::ControllerStatus;
+using controller_link::ControllerStatus;
 
 constexpr double kDt = 0.004;
 
@@ -48,10 +48,10 @@ TEST(ArmSimulator, WaitsThenFollowsCommandsWithinTheAccelerationLimit) {
   sim.step(kDt, command(joint1(0.2)));
   EXPECT_EQ(sim.status(), ControllerStatus::kRunning);
   EXPECT_NEAR(sim.velocity()[0], 10.0 * kDt, 1e-12);  // acceleration-limited first step
-  EXPECT_TRUE(sim.faults() & link::fault::kAccelClamped);
+  EXPECT_TRUE(sim.faults() & controller_link::fault::kAccelClamped);
   drive(sim, joint1(0.2), 100);
   EXPECT_NEAR(sim.velocity()[0], 0.2, 1e-12);
-  EXPECT_FALSE(sim.faults() & link::fault::kAccelClamped);
+  EXPECT_FALSE(sim.faults() & controller_link::fault::kAccelClamped);
   // Ramp of 5 cycles (0.02 s) then 96 cycles at 0.2 rad/s.
   const double expected = 0.04 * kDt * (1 + 2 + 3 + 4 + 5) + 0.2 * kDt * 96;
   EXPECT_NEAR(sim.position()[0] - kinematics::rx90_ready_joints()[0], expected, 1e-9);
@@ -65,7 +65,7 @@ TEST(ArmSimulator, ClampsSpeedKeepingDirection) {
   v[0] = 20.0;  // far over 356 deg/s
   v[1] = 10.0;
   drive(sim, v, 3);
-  EXPECT_TRUE(sim.faults() & link::fault::kSpeedClamped);
+  EXPECT_TRUE(sim.faults() & controller_link::fault::kSpeedClamped);
   EXPECT_NEAR(sim.velocity()[0], c.limits.max_speed[0], 1e-9);
   EXPECT_NEAR(sim.velocity()[1] / sim.velocity()[0], 0.5, 1e-12);
 }
@@ -77,7 +77,7 @@ TEST(ArmSimulator, HoldsAJointAtItsPositionLimit) {
   drive(sim, joint1(1.0), 200);
   EXPECT_DOUBLE_EQ(sim.position()[0], kinematics::deg(160));
   EXPECT_EQ(sim.velocity()[0], 0.0);
-  EXPECT_TRUE(sim.faults() & link::fault::kJointLimit);
+  EXPECT_TRUE(sim.faults() & controller_link::fault::kJointLimit);
   drive(sim, joint1(-0.5), 100);  // away from the limit is allowed
   EXPECT_LT(sim.position()[0], kinematics::deg(160));
 }
@@ -102,7 +102,7 @@ TEST(ArmSimulator, StopsByItselfAfterNMissedCyclesAtTheStopDeceleration) {
   EXPECT_EQ(sim.status(), ControllerStatus::kRunning);
   sim.step(kDt, CycleInput{});  // the fifth missed cycle
   EXPECT_EQ(sim.status(), ControllerStatus::kStopping);
-  EXPECT_TRUE(sim.faults() & link::fault::kWatchdog);
+  EXPECT_TRUE(sim.faults() & controller_link::fault::kWatchdog);
   EXPECT_LT(sim.velocity()[0], 1.0);  // deceleration starts in the cycle the watchdog fires
   int cycles = 1;
   JointVector previous = sim.velocity();
@@ -140,7 +140,7 @@ TEST(ArmSimulator, RearmNeedsAFreshStreamOfZeroCommands) {
   EXPECT_EQ(sim.status(), ControllerStatus::kFaulted);
   sim.step(kDt, rearm);  // fifth consecutive on-time command
   EXPECT_EQ(sim.status(), ControllerStatus::kRunning);
-  EXPECT_EQ(sim.faults() & link::fault::kWatchdog, 0u);
+  EXPECT_EQ(sim.faults() & controller_link::fault::kWatchdog, 0u);
   drive(sim, joint1(0.1), 10);
   EXPECT_GT(sim.position()[0], parked[0]);
 }
@@ -153,8 +153,8 @@ TEST(ArmSimulator, LosingTheClientStopsAtOnce) {
   lost.protocol_error = true;
   sim.step(kDt, lost);
   EXPECT_EQ(sim.status(), ControllerStatus::kStopping);
-  EXPECT_TRUE(sim.faults() & link::fault::kClientLost);
-  EXPECT_TRUE(sim.faults() & link::fault::kProtocolError);
+  EXPECT_TRUE(sim.faults() & controller_link::fault::kClientLost);
+  EXPECT_TRUE(sim.faults() & controller_link::fault::kProtocolError);
 }
 
 TEST(ArmSimulator, AnIdleStreamThatEndsIsNotAFault) {

@@ -5,9 +5,9 @@
 
 #include <chrono>
 
-#include "vigor/link/connection.hpp"
+#include "vigor/controller_link/connection.hpp"
 
-namespace vigor::link {
+namespace vigor::controller_link {
 namespace {
 
 using namespace std::chrono_literals;
@@ -80,4 +80,4 @@ TEST(LinkConnection, ConnectToAClosedPortThrows) {
 }
 
 }  // namespace
-}  // namespace vigor::link
+}  // namespace vigor::controller_link

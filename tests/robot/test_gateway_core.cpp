@@ -8,7 +8,7 @@
 #include "gateway_fixture.hpp"
 #include "vigor/geometry/se3.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 namespace {
 
 using kinematics::deg;
@@ -268,19 +268,19 @@ TEST(GatewayCore, ControllerFaultLatchesAndClearReArmsTheController) {
   Cell cell;
   ASSERT_TRUE(cell.core.arm().accepted());
   cell.stream(camera_screw(0.0, 0.02, 0.0, 0, 0, 0), 50, 5);
-  cell.controller.status = link::ControllerStatus::kFaulted;
-  cell.controller.faults = link::fault::kWatchdog;
+  cell.controller.status = controller_link::ControllerStatus::kFaulted;
+  cell.controller.faults = controller_link::fault::kWatchdog;
   cell.controller.step();
   auto s = cell.core.status();
   EXPECT_EQ(s.mode, Mode::kFault);
   EXPECT_NE(s.stop_reason.find("controller stopped: watchdog"), std::string::npos);
   cell.controller.run(10);
-  EXPECT_EQ(cell.controller.last_flags & link::command_flag::kRearm, 0u);  // not before clear
+  EXPECT_EQ(cell.controller.last_flags & controller_link::command_flag::kRearm, 0u);  // not before clear
   ASSERT_TRUE(cell.core.clear().accepted());
   cell.controller.step();
-  EXPECT_TRUE(cell.controller.last_flags & link::command_flag::kRearm);
+  EXPECT_TRUE(cell.controller.last_flags & controller_link::command_flag::kRearm);
   EXPECT_EQ(cell.core.arm().kind, Outcome::kRefused);  // not while re-arming
-  cell.controller.status = link::ControllerStatus::kRunning;
+  cell.controller.status = controller_link::ControllerStatus::kRunning;
   cell.controller.faults = 0;
   cell.controller.step();
   EXPECT_FALSE(cell.core.status().rearming_controller);
@@ -386,4 +386,4 @@ TEST(GatewayCore, EveryCommandEchoesItsState) {
 }
 
 }  // namespace
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

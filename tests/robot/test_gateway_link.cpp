@@ -9,13 +9,13 @@
 
 #include "sim_fixture.hpp"
 #include "vigor/test/tcp_relay.hpp"
-#include "vigor/gateway/controller_client.hpp"
+#include "vigor/robot_gateway/controller_client.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 namespace {
 
 using namespace std::chrono_literals;
-using link::ControllerStatus;
+using controller_link::ControllerStatus;
 using robot_sim::testing::quiet_parameters;
 using robot_sim::testing::SimThread;
 
@@ -108,7 +108,7 @@ TEST(GatewayLink, AnswersEveryControllerCycle) {
   std::printf("{\"cycles\": %lu, \"answered_on_time\": %lu}\n", static_cast<unsigned long>(cycles),
               static_cast<unsigned long>(on_time));
   EXPECT_EQ(snap1.status, ControllerStatus::kRunning);  // zero commands on time: no watchdog
-  EXPECT_EQ(snap1.faults & link::fault::kWatchdog, 0u);
+  EXPECT_EQ(snap1.faults & controller_link::fault::kWatchdog, 0u);
   EXPECT_EQ(snap1.velocity, kinematics::JointVector::Zero());
   EXPECT_EQ(gw.client.connections(), 1u);
 }
@@ -235,7 +235,7 @@ TEST(GatewayLink, SilentLinkCutStopsBothEndsAndNeedsAReArm) {
   // The controller stops by itself (watchdog), the gateway notices the silence.
   ASSERT_TRUE(wait_until(
       [&] { return sim.server().snapshot().status == ControllerStatus::kFaulted; }, 1000ms));
-  EXPECT_TRUE(sim.server().snapshot().faults & link::fault::kWatchdog);
+  EXPECT_TRUE(sim.server().snapshot().faults & controller_link::fault::kWatchdog);
   EXPECT_TRUE(sim.server().snapshot().client_connected);  // no reset reached it
   ASSERT_TRUE(wait_until([&] { return !gw.core.status().controller_connected; }, 1000ms));
   EXPECT_NE(gw.core.status().stop_reason.find("controller link lost: no State"), std::string::npos)
@@ -273,4 +273,4 @@ TEST(GatewayLink, TurntableRequestsReachTheController) {
 }
 
 }  // namespace
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

@@ -2,13 +2,13 @@
 // the motion sources' events (GatewayCore's tests cover the same rules through the core).
 #include <gtest/gtest.h>
 
-#include "vigor/gateway/mode_machine.hpp"
-#include "vigor/gateway/motion_guards.hpp"
+#include "vigor/robot_gateway/mode_machine.hpp"
+#include "vigor/robot_gateway/motion_guards.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 namespace {
 
-using link::ControllerStatus;
+using controller_link::ControllerStatus;
 using std::chrono::seconds;
 
 struct Machine {
@@ -109,14 +109,14 @@ TEST(ModeMachine, AStoppedControllerIsReArmedAfterTheClear) {
   Machine x;
   ASSERT_TRUE(x.m.start(Mode::kArmed));
   const Transition t =
-      x.m.on_controller_state(ControllerStatus::kFaulted, link::fault::kWatchdog, x.now);
+      x.m.on_controller_state(ControllerStatus::kFaulted, controller_link::fault::kWatchdog, x.now);
   EXPECT_TRUE(t.command_void);
   EXPECT_FALSE(t.start_ramp);  // the controller ramps the arm down itself
   EXPECT_EQ(x.m.mode(), Mode::kFault);
   ASSERT_TRUE(x.m.clear(true, x.now).accepted());
   EXPECT_TRUE(x.m.rearming());
   EXPECT_EQ(x.m.refusal(Mode::kArmed), "the controller is being re-armed");
-  (void)x.m.on_controller_state(ControllerStatus::kFaulted, link::fault::kWatchdog,
+  (void)x.m.on_controller_state(ControllerStatus::kFaulted, controller_link::fault::kWatchdog,
                                 x.now + seconds(1));
   EXPECT_TRUE(x.m.stop_reason().empty());  // re-arming: no new latch
   (void)x.m.on_controller_state(ControllerStatus::kRunning, 0, x.now + seconds(1));
@@ -139,4 +139,4 @@ TEST(ModeMachine, ModesAreNamedAsRobotStatusNamesThem) {
 }
 
 }  // namespace
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

@@ -2,10 +2,10 @@
 // were deleted.
 #include <gtest/gtest.h>
 
-#include "vigor/gateway/motion_guards.hpp"
+#include "vigor/robot_gateway/motion_guards.hpp"
 #include "vigor/kinematics/rx90.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 namespace {
 
 using kinematics::deg;
@@ -145,4 +145,4 @@ TEST(MotionGuards, AllOffPassesTheCommandThrough) {
 }
 
 }  // namespace
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

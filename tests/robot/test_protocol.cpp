@@ -7,10 +7,10 @@
 #include <limits>
 #include <random>
 
-#include "vigor/link/frame_decoder.hpp"
-#include "vigor/link/protocol.hpp"
+#include "vigor/controller_link/frame_decoder.hpp"
+#include "vigor/controller_link/protocol.hpp"
 
-namespace vigor::link {
+namespace vigor::controller_link {
 namespace {
 
 State sample_state() {
@@ -276,4 +276,4 @@ TEST(LinkProtocol, RandomBytesNeverCrashNorYieldNan) {
 }
 
 }  // namespace
-}  // namespace vigor::link
+}  // namespace vigor::controller_link

@@ -11,7 +11,7 @@ namespace vigor::robot_sim {
 namespace {
 
 using namespace std::chrono_literals;
-using link::ControllerStatus;
+using controller_link::ControllerStatus;
 using testing::joint1;
 using testing::quiet_parameters;
 using testing::SimThread;
@@ -20,12 +20,12 @@ using testing::TestClient;
 TEST(RobotSimTcp, SendsHelloThenStatesAtItsCycle) {
   SimThread sim(quiet_parameters());
   TestClient client(sim.port());
-  std::vector<link::Message> first;
+  std::vector<controller_link::Message> first;
   for (int i = 0; i < 50 && first.empty(); ++i) first = client.connection().receive(20ms);
   ASSERT_FALSE(first.empty());
-  const auto* hello = std::get_if<link::Hello>(&first[0].payload);
+  const auto* hello = std::get_if<controller_link::Hello>(&first[0].payload);
   ASSERT_NE(hello, nullptr);
-  EXPECT_EQ(hello->role, link::Role::kController);
+  EXPECT_EQ(hello->role, controller_link::Role::kController);
   EXPECT_EQ(hello->cycle_period_ns, 4'000'000u);
   EXPECT_EQ(hello->watchdog_cycles, 5);
 
@@ -89,8 +89,8 @@ TEST(RobotSimTcp, StopsWithinNCyclesWhenCommandsStopAndDecelerates) {
   }
   ASSERT_EQ(s->second.status, ControllerStatus::kRunning);
   // Keep reading, answer nothing.
-  std::optional<link::State> first_stopping;
-  std::vector<link::State> after;
+  std::optional<controller_link::State> first_stopping;
+  std::vector<controller_link::State> after;
   while (after.size() < 400) {
     s = client.next_state();
     ASSERT_TRUE(s);
@@ -101,7 +101,7 @@ TEST(RobotSimTcp, StopsWithinNCyclesWhenCommandsStopAndDecelerates) {
     if (s->second.status == ControllerStatus::kFaulted) break;
   }
   ASSERT_TRUE(first_stopping.has_value());
-  EXPECT_TRUE(first_stopping->faults & link::fault::kWatchdog);
+  EXPECT_TRUE(first_stopping->faults & controller_link::fault::kWatchdog);
   // The answer to State k is due before cycle k+1; cycles k+1 .. k+5 each miss one: the stop is
   // decided in cycle k+5 at the latest (plus one for the State already in flight).
   EXPECT_LE(first_stopping->cycle_index, last_answered_index + 1 + 5 + 1);
@@ -133,7 +133,7 @@ TEST(RobotSimTcp, SilentlyStalledClientStopsTheArm) {
   const auto snap = sim.server().snapshot();
   EXPECT_TRUE(snap.client_connected);
   EXPECT_EQ(snap.status, ControllerStatus::kFaulted);
-  EXPECT_TRUE(snap.faults & link::fault::kWatchdog);
+  EXPECT_TRUE(snap.faults & controller_link::fault::kWatchdog);
   EXPECT_EQ(snap.velocity, kinematics::JointVector::Zero());
 }
 
@@ -180,7 +180,7 @@ TEST(RobotSimTcp, DisconnectStopsAtOnceAndReconnectStaysFaultedUntilRearmed) {
     ASSERT_TRUE(s);
   }
   EXPECT_EQ(s->second.status, ControllerStatus::kFaulted);
-  EXPECT_TRUE(s->second.faults & link::fault::kClientLost);
+  EXPECT_TRUE(s->second.faults & controller_link::fault::kClientLost);
   // A fresh stream of moving commands does not move a faulted arm.
   const double parked = s->second.position[0];
   for (int i = 0; i < 30; ++i) {
@@ -192,18 +192,18 @@ TEST(RobotSimTcp, DisconnectStopsAtOnceAndReconnectStaysFaultedUntilRearmed) {
   EXPECT_EQ(s->second.position[0], parked);
   // A re-arm with non-zero velocities is refused; with zeros, after a fresh stream, honoured.
   for (int i = 0; i < 10; ++i) {
-    again.answer(s->first, joint1(0.3), link::command_flag::kRearm);
+    again.answer(s->first, joint1(0.3), controller_link::command_flag::kRearm);
     s = again.latest_state();
     ASSERT_TRUE(s);
   }
   EXPECT_EQ(s->second.status, ControllerStatus::kFaulted);
   for (int i = 0; i < 10 && s->second.status != ControllerStatus::kRunning; ++i) {
-    again.answer(s->first, joint1(0.0), link::command_flag::kRearm);
+    again.answer(s->first, joint1(0.0), controller_link::command_flag::kRearm);
     s = again.latest_state();
     ASSERT_TRUE(s);
   }
   EXPECT_EQ(s->second.status, ControllerStatus::kRunning);
-  EXPECT_EQ(s->second.faults & (link::fault::kClientLost | link::fault::kWatchdog), 0u);
+  EXPECT_EQ(s->second.faults & (controller_link::fault::kClientLost | controller_link::fault::kWatchdog), 0u);
   for (int i = 0; i < 50; ++i) {
     again.answer(s->first, joint1(0.3));
     s = again.latest_state();
@@ -240,7 +240,7 @@ TEST(RobotSimTcp, TurntableStepsOnRequest) {
   SimThread sim(p);
   TestClient client(sim.port());
   ASSERT_TRUE(client.next_state());
-  client.connection().send(link::TurntableRequest{0.0174533});
+  client.connection().send(controller_link::TurntableRequest{0.0174533});
   bool turned = false;
   for (int i = 0; i < 100 && !turned; ++i) {
     auto s = client.next_state();

@@ -4,11 +4,11 @@
 
 #include <kdl/chainiksolvervel_wdls.hpp>
 
-#include "vigor/gateway/screw_mapper.hpp"
+#include "vigor/robot_gateway/screw_mapper.hpp"
 #include "vigor/geometry/se3.hpp"
 #include "vigor/kinematics/rx90.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 namespace {
 
 using kinematics::deg;
@@ -102,4 +102,4 @@ TEST(ScrewMapper, DampsNearASingularityWhereKdlReturnsPlus100) {
 }
 
 }  // namespace
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

@@ -3,8 +3,8 @@
 # Timing is judged on robot_sim's own cycle log; run serially so no other test loads the host.
 vigor_add_gtest(vigor_test_safety_links
   SOURCES test_stream_stops.cpp test_refusals.cpp
-  DEPS vigor_runtime vigor_process vigor_msg_convert vigor_kinematics vigor_controller_link
-       vigor_gateway_core
+  DEPS vigor_runtime vigor_runtime_process vigor_msg_convert vigor_kinematics vigor_controller_link
+       vigor_robot_gateway
        vigor_test_support
   LABELS safety integration
   TIMEOUT 240

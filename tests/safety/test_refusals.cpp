@@ -11,10 +11,10 @@
 #include <numbers>
 #include <sstream>
 
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/kinematics/rx90.hpp"
-#include "vigor/gateway/motion_guards.hpp"
-#include "vigor/link/protocol.hpp"
+#include "vigor/robot_gateway/motion_guards.hpp"
+#include "vigor/controller_link/protocol.hpp"
 #include "vigor/test/robot_cell.hpp"
 
 namespace vigor::safety {
@@ -59,7 +59,7 @@ TEST(Refusals, NanScrewIsRefusedAndTheArmStaysStoppedDespiteValidScrews) {
     for (double v : r.qdot) ASSERT_TRUE(std::isfinite(v)) << "cycle " << r.index;
     for (double q : r.q) ASSERT_TRUE(std::isfinite(q)) << "cycle " << r.index;
     if (r.t_ns > *timing.rest_ns) moved_late = std::max(moved_late, r.speed());
-    ASSERT_EQ(r.faults & (link::fault::kProtocolError | link::fault::kClientLost), 0u)
+    ASSERT_EQ(r.faults & (controller_link::fault::kProtocolError | controller_link::fault::kClientLost), 0u)
         << "cycle " << r.index;
   }
   EXPECT_EQ(moved_late, 0.0) << "valid screws after the NaN moved the arm again";
@@ -90,7 +90,7 @@ TEST(Refusals, JointLimitApproachedUnderAScrewHaltsAtTheMargin) {
   test::eventually(
       [&] {
         auto s = cell.status();
-        limited = limited || (s && (s->active_limits() & gateway::limit::kJointPosition));
+        limited = limited || (s && (s->active_limits() & robot_gateway::limit::kJointPosition));
         return false;
       },
       4000ms);
@@ -105,7 +105,7 @@ TEST(Refusals, JointLimitApproachedUnderAScrewHaltsAtTheMargin) {
   EXPECT_LE(q1_max, upper - 0.05 + 0.002) << "joint 1 passed the gateway's halt margin";
   EXPECT_EQ(rows.back().speed(), 0.0);
   int held_by_controller = 0;
-  for (const auto& r : rows) held_by_controller += (r.faults & link::fault::kJointLimit) ? 1 : 0;
+  for (const auto& r : rows) held_by_controller += (r.faults & controller_link::fault::kJointLimit) ? 1 : 0;
   EXPECT_EQ(held_by_controller, 0) << "cycles in which the controller had to hold a limit";
   EXPECT_TRUE(limited) << "RobotStatus never reported the joint-limit guard";
 }
@@ -128,7 +128,7 @@ TEST(Refusals, TrackerLostGivesZeroScrewsAtOnce) {
     m.header().frame_id("camera");
     m.header().seq(++seq);
     m.image_seq(seq);
-    convert::set_pose(m, e);
+    msg_convert::set_pose(m, e);
     m.status(status);
     if (status != msg::TRACKING_OK) m.reason("test: lost");
     cell.pose_publisher().publish(m);

@@ -12,7 +12,7 @@
 //    watchdog).
 #include <gtest/gtest.h>
 
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/test/robot_cell.hpp"
 
 namespace vigor::safety {
@@ -45,7 +45,7 @@ msg::TrackedPose tracked(const Eigen::Isometry3d& e, uint64_t seq, msg::Tracking
   m.header().seq(seq);
   m.image_seq(seq);
   m.child_frame_id("ship_part");
-  convert::set_pose(m, e);
+  msg_convert::set_pose(m, e);
   m.status(status);
   m.quality(status == msg::TRACKING_OK ? 0.9 : 0.0);
   if (status != msg::TRACKING_OK) m.reason("test: lost");

@@ -5,6 +5,6 @@ foreach(name test_scene_model test_bsp_visibility test_scene_renderer)
 endforeach()
 
 if(VIGOR_BUILD_BENCHMARKS)
-  vigor_add_executable(bench_scene SOURCES bench_scene.cpp DEPS vigor_scene benchmark::benchmark)
-  target_compile_definitions(bench_scene PRIVATE VIGOR_SCENE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  vigor_add_executable(vigor_bench_scene SOURCES bench_scene.cpp DEPS vigor_scene benchmark::benchmark)
+  target_compile_definitions(vigor_bench_scene PRIVATE VIGOR_SCENE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

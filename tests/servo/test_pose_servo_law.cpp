@@ -3,9 +3,9 @@
 
 #include <random>
 
-#include "vigor/servo/pose_servo_law.hpp"
+#include "vigor/pose_servo/pose_servo_law.hpp"
 
-using namespace vigor::servo;
+using namespace vigor::pose_servo;
 using vigor::geometry::from_translation_rotvec;
 using vigor::geometry::se3_exp;
 using vigor::geometry::Vector6d;

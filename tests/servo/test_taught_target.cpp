@@ -5,9 +5,9 @@
 #include <fstream>
 
 #include "vigor/geometry/se3.hpp"
-#include "vigor/servo/taught_target.hpp"
+#include "vigor/pose_servo/taught_target.hpp"
 
-using namespace vigor::servo;
+using namespace vigor::pose_servo;
 namespace fs = std::filesystem;
 
 namespace {

@@ -5,9 +5,9 @@
 #include <random>
 
 #include "vigor/geometry/se3.hpp"
-#include "vigor/servo/teach_window.hpp"
+#include "vigor/pose_servo/teach_window.hpp"
 
-namespace vigor::servo {
+namespace vigor::pose_servo {
 namespace {
 
 Eigen::Isometry3d pose_at(double x, double y, double z, double rx = 0) {
@@ -74,4 +74,4 @@ TEST(TeachWindow, RejectsAnInconsistentConfig) {
 }
 
 }  // namespace
-}  // namespace vigor::servo
+}  // namespace vigor::pose_servo

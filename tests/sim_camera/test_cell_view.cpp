@@ -1,4 +1,4 @@
-// vigor_cell_view: the eye-in-hand camera's pose from the joints and the cell geometry, its
+// vigor_sim_camera: the eye-in-hand camera's pose from the joints and the cell geometry, its
 // cell model (the one robot_sim reads), the rendered view, the joint-state reading and the delay
 // line.
 
@@ -15,11 +15,11 @@
 #include "vigor/kinematics/rx90.hpp"
 #include "vigor/robot_sim/sim_parameters.hpp"
 #include "vigor/runtime/parameters.hpp"
-#include "vigor/sim/cell_view_config.hpp"
-#include "vigor/sim/delay_line.hpp"
-#include "vigor/sim/eye_in_hand_view.hpp"
+#include "vigor/sim_camera/cell_view_config.hpp"
+#include "vigor/sim_camera/delay_line.hpp"
+#include "vigor/sim_camera/eye_in_hand_view.hpp"
 
-namespace vigor::sim {
+namespace vigor::sim_camera {
 namespace {
 
 using kinematics::JointVector;
@@ -261,4 +261,4 @@ TEST(DelayLine, StopDropsWhatIsNotDueAndAFullLineDropsTheOldest) {
 }
 
 }  // namespace
-}  // namespace vigor::sim
+}  // namespace vigor::sim_camera

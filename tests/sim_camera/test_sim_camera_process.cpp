@@ -13,7 +13,7 @@
 #include <opencv2/core.hpp>
 #include <thread>
 
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/kinematics/rx90.hpp"
 #include "vigor/runtime/parameters.hpp"
 #include "vigor/runtime/participant.hpp"
@@ -21,7 +21,7 @@
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
-#include "vigor/sim/eye_in_hand_view.hpp"
+#include "vigor/sim_camera/eye_in_hand_view.hpp"
 #include "vigor/test/test_env.hpp"
 
 namespace {
@@ -107,8 +107,8 @@ const std::vector<std::string> kSettings = {
     "render.noise_sigma=0",  "render.seed=7",       "render.clutter=true",
     "cell.turntable.present=true", "render.occlusion.fraction=0.1"};
 
-sim::EyeInHandView reference_view() {
-  sim::CellViewConfig c;
+sim_camera::EyeInHandView reference_view() {
+  sim_camera::CellViewConfig c;
   runtime::Parameters p("reference");
   c.declare(p);
   for (const auto& s : kSettings) {
@@ -116,7 +116,7 @@ sim::EyeInHandView reference_view() {
       continue;
     p.set_override(s);
   }
-  return sim::EyeInHandView::from_config(c);
+  return sim_camera::EyeInHandView::from_config(c);
 }
 
 class SimCameraProcess : public ::testing::Test {
@@ -165,7 +165,7 @@ TEST_F(SimCameraProcess, PublishesTheViewOfTheJointsWithItsLatency) {
         r.width = static_cast<int>(m.width());
         r.height = static_cast<int>(m.height());
         r.encoding = std::string(m.encoding().data(), strnlen(m.encoding().data(), m.encoding().size()));
-        frames.add(std::move(r), convert::view_of(m));
+        frames.add(std::move(r), msg_convert::view_of(m));
       });
   runtime::Subscriber<msg::Image> image_sub(
       *participant_, "camera/simtest/image", runtime::QosKind::kImage,
@@ -178,7 +178,7 @@ TEST_F(SimCameraProcess, PublishesTheViewOfTheJointsWithItsLatency) {
         r.width = static_cast<int>(m.width());
         r.height = static_cast<int>(m.height());
         r.encoding = m.encoding().to_string();
-        images.add(std::move(r), convert::view_of(m));
+        images.add(std::move(r), msg_convert::view_of(m));
       });
   std::mutex info_mutex;
   std::optional<msg::CameraInfo> info;
@@ -266,7 +266,7 @@ TEST_F(SimCameraProcess, PublishesTheViewOfTheJointsWithItsLatency) {
   }
 
   // Pixels: what the same view renders here from the same joints.
-  sim::EyeInHandView view = reference_view();
+  sim_camera::EyeInHandView view = reference_view();
   const cv::Mat expected = view.render(q, kTurntableAngle);
   int compared = 0;
   for (const Recorder* recorder : {&frames, &images}) {

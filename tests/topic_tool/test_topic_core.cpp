@@ -1,13 +1,13 @@
-// The DDS-free core of vigor-topic: rate statistics and sample lines.
+// The DDS-free core of vigor_topic: rate statistics and sample lines.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "serialized.hpp"
-#include "vigor/topic/rate_stats.hpp"
-#include "vigor/topic/sample_formatter.hpp"
+#include "vigor/topic_tool/rate_stats.hpp"
+#include "vigor/topic_tool/sample_formatter.hpp"
 
-using namespace vigor::topic;
+using namespace vigor::topic_tool;
 
 TEST(RateStats, SteadyRateHasNoJitter) {
   RateStats stats(100);
@@ -56,7 +56,7 @@ TEST(SampleFormatter, OneCompactLinePerSampleInDeclarationOrder) {
   const std::string line = f.format(vigor::test::serialize(pose));
   EXPECT_EQ(line.find('\n'), std::string::npos);
   EXPECT_EQ(line.rfind("{\"header\":{\"stamp_ns\":1700000000123456792,", 0), 0u) << line;
-  EXPECT_EQ(vigor::reflect::Json::parse(line), vigor::test::expected(pose));
+  EXPECT_EQ(vigor::idl_reflect::Json::parse(line), vigor::test::expected(pose));
 }
 
 TEST(SampleFormatter, FieldAndInfo) {
@@ -72,10 +72,10 @@ TEST(SampleFormatter, FieldAndInfo) {
 TEST(SampleFormatter, ImageDataSummarisedUnlessFull) {
   const auto image = vigor::test::serialize(vigor::test::sample_image());
   const auto brief =
-      vigor::reflect::Json::parse(SampleFormatter("vigor::msg::Image", {}).format(image));
+      vigor::idl_reflect::Json::parse(SampleFormatter("vigor::msg::Image", {}).format(image));
   EXPECT_EQ(brief["data"]["length"], 3072);
   const auto full =
-      vigor::reflect::Json::parse(SampleFormatter("vigor::msg::Image", {"", true}).format(image));
+      vigor::idl_reflect::Json::parse(SampleFormatter("vigor::msg::Image", {"", true}).format(image));
   EXPECT_EQ(full["data"].size(), 3072u);
 }
 
@@ -97,7 +97,7 @@ TEST(SampleFormatter, UnknownTypeOrFieldIsExplained) {
     EXPECT_NE(std::string(e.what()).find("--idl FILE"), std::string::npos);
   }
   EXPECT_THROW(SampleFormatter("vigor::msg::TrackedPose", {"header.nope"}),
-               vigor::reflect::PathError);
+               vigor::idl_reflect::PathError);
   // A type of its own IDL.
   SampleFormatter widget("acme::Widget", {}, "module acme { struct Widget { short s; }; };",
                          "widget.idl");

@@ -1,4 +1,4 @@
-// vigor-topic against a publisher in another process: list shows the topic and its type, echo
+// vigor_topic against a publisher in another process: list shows the topic and its type, echo
 // prints decoded samples, hz measures the publisher's rate.
 #include <gtest/gtest.h>
 
@@ -39,15 +39,15 @@ class TopicTool : public ::testing::Test {
         {}}));
   }
 
-  // Runs vigor-topic to its end (killed after `timeout`); its lines in `out`.
+  // Runs vigor_topic to its end (killed after `timeout`); its lines in `out`.
   ExitStatus topic(std::vector<std::string> args, Lines& out,
                    std::chrono::seconds timeout = std::chrono::seconds(40)) {
-    args.insert(args.begin(), vigor::test::bin("vigor-topic"));
+    args.insert(args.begin(), vigor::test::bin("vigor_topic"));
     args.push_back("--domain");
     args.push_back(domain());
     ChildProcess tool(ProcessSpec{args, {}, out.sink(), {}});
     if (auto status = tool.wait_for(timeout)) return *status;
-    ADD_FAILURE() << "vigor-topic did not finish within " << timeout.count() << " s:\n"
+    ADD_FAILURE() << "vigor_topic did not finish within " << timeout.count() << " s:\n"
                   << out.dump();
     return tool.stop();
   }

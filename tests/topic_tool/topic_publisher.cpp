@@ -1,4 +1,4 @@
-// Test publisher for the vigor-topic tests: publishes one of the round-trip samples on a topic at
+// Test publisher for the vigor_topic tests: publishes one of the round-trip samples on a topic at
 // a steady rate, header.seq counting from 0. Exits 0 on SIGTERM.
 #include <CLI/CLI.hpp>
 #include <thread>

@@ -9,13 +9,13 @@ vigor_add_gtest(vigor_test_tracking
     test_initialiser.cpp
     test_edge_tracker.cpp
     test_tracker_parameters.cpp
-  DEPS vigor_edge_tracking vigor_geometry ${OpenCV_LIBS}
+  DEPS vigor_edge_tracker vigor_geometry ${OpenCV_LIBS}
   LABELS unit)
 
 # Whole tracking step on images from the scene renderer (the simulated cell's mock-up).
 vigor_add_gtest(vigor_test_tracking_scene
   SOURCES test_tracking_scene.cpp test_intrinsics_scene.cpp
-  DEPS vigor_edge_tracking vigor_scene vigor_geometry ${OpenCV_LIBS}
+  DEPS vigor_edge_tracker vigor_scene vigor_geometry ${OpenCV_LIBS}
   LABELS unit)
 
 if(VIGOR_BUILD_BENCHMARKS)
@@ -25,7 +25,7 @@ endif()
 # edge_tracker in its own process: bad model file, initial pose from a topic, bad images.
 vigor_add_gtest(vigor_test_edge_tracker_process
   SOURCES test_edge_tracker_process.cpp
-  DEPS vigor_msg_convert vigor_runtime vigor_process vigor_test_support vigor_geometry
+  DEPS vigor_msg_convert vigor_runtime vigor_runtime_process vigor_test_support vigor_geometry
        ${OpenCV_LIBS}
   LABELS integration TIMEOUT 120)
 add_dependencies(vigor_test_edge_tracker_process edge_tracker)

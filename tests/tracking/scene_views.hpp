@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <string>
 
-namespace vigor::tracking::testing {
+namespace vigor::edge_tracker::testing {
 
 inline std::string ship_part_path() {
   const char* dir = std::getenv("VIGOR_SOURCE_DIR");
@@ -22,4 +22,4 @@ inline Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector
   return object_from_camera.inverse();
 }
 
-}  // namespace vigor::tracking::testing
+}  // namespace vigor::edge_tracker::testing

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace vigor::tracking::testing {
+namespace vigor::edge_tracker::testing {
 
 namespace {
 
@@ -96,4 +96,4 @@ cv::Mat render_half_plane(int width, int height, const Eigen::Vector2d& point,
   return image;
 }
 
-}  // namespace vigor::tracking::testing
+}  // namespace vigor::edge_tracker::testing

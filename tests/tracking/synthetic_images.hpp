@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace vigor::tracking::testing {
+namespace vigor::edge_tracker::testing {
 
 struct GreyPolygon {
   std::vector<Eigen::Vector2d> corners;  // convex, image coordinates (pixel centres at integers)
@@ -21,4 +21,4 @@ cv::Mat render_half_plane(int width, int height, const Eigen::Vector2d& point,
                           const Eigen::Vector2d& normal, double inside, double outside,
                           int subsamples = 64);
 
-}  // namespace vigor::tracking::testing
+}  // namespace vigor::edge_tracker::testing

@@ -7,9 +7,9 @@
 #include <random>
 
 #include "synthetic_images.hpp"
-#include "vigor/tracking/edge_search.hpp"
+#include "vigor/edge_tracker/edge_search.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 TEST(EdgeSearch, FindsDrawnEdgeToFiveHundredthsOfAPixel) {
@@ -113,4 +113,4 @@ TEST(EdgeSearch, RejectsBadConfig) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -10,9 +10,9 @@
 
 #include "synthetic_images.hpp"
 #include "vigor/geometry/se3.hpp"
-#include "vigor/tracking/edge_tracker.hpp"
+#include "vigor/edge_tracker/edge_tracker.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 using geometry::CameraIntrinsics;
@@ -334,4 +334,4 @@ TEST(TrackQuality, NamesEachReason) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

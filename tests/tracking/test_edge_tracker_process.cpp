@@ -11,7 +11,7 @@
 #include <optional>
 #include <thread>
 
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/geometry/se3.hpp"
 #include "vigor/runtime/participant.hpp"
 #include "vigor/runtime/process.hpp"
@@ -90,7 +90,7 @@ class PoseLog {
 
 msg::Image grey_image(int width, int height, int grey, uint64_t seq) {
   msg::Image m;
-  convert::fill_image(m, cv::Mat(height, width, CV_8UC1, cv::Scalar(grey)), "mono8");
+  msg_convert::fill_image(m, cv::Mat(height, width, CV_8UC1, cv::Scalar(grey)), "mono8");
   m.header().seq(seq);
   m.header().stamp_ns(static_cast<int64_t>(seq) * 40'000'000);
   return m;
@@ -145,7 +145,7 @@ TEST(EdgeTrackerProcess, TakesItsInitialPoseFromATopicAndReportsBadImagesAsLost)
 
   // A non-finite pose on the topic is refused.
   msg::TrackedPose bad;
-  convert::set_pose(bad, Eigen::Isometry3d::Identity());
+  msg_convert::set_pose(bad, Eigen::Isometry3d::Identity());
   bad.translation()[2] = std::nan("");
   bad.status(msg::TRACKING_OK);
   init.publish(bad);
@@ -158,7 +158,7 @@ TEST(EdgeTrackerProcess, TakesItsInitialPoseFromATopicAndReportsBadImagesAsLost)
   const Eigen::Isometry3d given =
       geometry::from_translation_rotvec({0.004, -0.003, 0.365}, {0.0156, 3.1163, -0.039});
   msg::TrackedPose good;
-  convert::set_pose(good, given);
+  msg_convert::set_pose(good, given);
   good.status(msg::TRACKING_OK);
   init.publish(good);
   ASSERT_TRUE(eventually(
@@ -169,7 +169,7 @@ TEST(EdgeTrackerProcess, TakesItsInitialPoseFromATopicAndReportsBadImagesAsLost)
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status(), msg::TRACKING_LOST);
   EXPECT_FALSE(r->reason().to_string().empty());
-  const auto published = convert::pose_of(*r);
+  const auto published = msg_convert::pose_of(*r);
   ASSERT_TRUE(published.has_value());
   EXPECT_LT((published->translation() - given.translation()).norm(), 1e-9);
 
@@ -178,7 +178,7 @@ TEST(EdgeTrackerProcess, TakesItsInitialPoseFromATopicAndReportsBadImagesAsLost)
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status(), msg::TRACKING_LOST);
   EXPECT_NE(r->reason().to_string().find("320x240"), std::string::npos) << r->reason();
-  EXPECT_TRUE(convert::pose_of(*r).has_value());  // finite
+  EXPECT_TRUE(msg_convert::pose_of(*r).has_value());  // finite
 
   const auto status = child.stop();
   EXPECT_TRUE(status.success()) << status.describe() << "\n" << output.get();

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "vigor/geometry/se3.hpp"
-#include "vigor/tracking/initialiser.hpp"
+#include "vigor/edge_tracker/initialiser.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 using geometry::CameraIntrinsics;
@@ -60,4 +60,4 @@ TEST(Initialiser, RejectsTooFewMismatchedOrInconsistentInput) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -10,13 +10,13 @@
 #include <vigor/geometry/se3.hpp>
 #include <vigor/scene/model.hpp>
 #include <vigor/scene/renderer.hpp>
-#include <vigor/tracking/bsp_visibility.hpp>
-#include <vigor/tracking/edge_tracker.hpp>
-#include <vigor/tracking/intrinsics_filter.hpp>
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
+#include <vigor/edge_tracker/intrinsics_filter.hpp>
 
 #include "scene_views.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 using geometry::CameraIntrinsics;
@@ -105,4 +105,4 @@ TEST(IntrinsicsFilter, AccumulatesFadesAndNeverForgetsTheBasePrior) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -5,10 +5,10 @@
 #include <random>
 
 #include "vigor/geometry/se3.hpp"
-#include "vigor/tracking/motion_field.hpp"
-#include "vigor/tracking/node_sampler.hpp"
+#include "vigor/edge_tracker/motion_field.hpp"
+#include "vigor/edge_tracker/node_sampler.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 using geometry::CameraIntrinsics;
@@ -201,4 +201,4 @@ TEST(MotionField, SamplerNormalsAreTheSolversAtTheSamplingPose) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "vigor/geometry/se3.hpp"
-#include "vigor/tracking/node_sampler.hpp"
+#include "vigor/edge_tracker/node_sampler.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 using geometry::CameraIntrinsics;
@@ -88,4 +88,4 @@ TEST(NodeSampler, DropsNodesOutsideTheImageAndBehindTheCamera) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

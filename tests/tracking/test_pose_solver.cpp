@@ -5,10 +5,10 @@
 #include <random>
 
 #include "vigor/geometry/se3.hpp"
-#include "vigor/tracking/node_sampler.hpp"
-#include "vigor/tracking/pose_solver.hpp"
+#include "vigor/edge_tracker/node_sampler.hpp"
+#include "vigor/edge_tracker/pose_solver.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 using geometry::CameraIntrinsics;
@@ -295,4 +295,4 @@ TEST(PoseSolver, SumsItsTermsSoTheSameEdgesTwiceHalveTheCovariance) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

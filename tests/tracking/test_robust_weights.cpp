@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "vigor/tracking/polarity_memory.hpp"
-#include "vigor/tracking/robust_weights.hpp"
+#include "vigor/edge_tracker/polarity_memory.hpp"
+#include "vigor/edge_tracker/robust_weights.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 TEST(RobustWeights, TukeyBiweight) {
@@ -47,4 +47,4 @@ TEST(PolarityMemory, LearnsAfterConsistentFramesAndForgetsWhenContradicted) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

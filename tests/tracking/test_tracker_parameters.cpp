@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "vigor/tracking/tracker_parameters.hpp"
+#include "vigor/edge_tracker/tracker_parameters.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 TEST(TrackerParameters, DefaultsComeFromTheStructsAndYamlOverridesThem) {
@@ -35,4 +35,4 @@ TEST(TrackerParameters, OutOfRangeValuesAreRefusedWithTheKey) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -7,12 +7,12 @@
 #include <vigor/geometry/se3.hpp>
 #include <vigor/scene/model.hpp>
 #include <vigor/scene/renderer.hpp>
-#include <vigor/tracking/bsp_visibility.hpp>
-#include <vigor/tracking/edge_tracker.hpp>
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
 
 #include "scene_views.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 namespace {
 
 using geometry::CameraIntrinsics;
@@ -177,4 +177,4 @@ TEST_F(TrackingScene, BlankImageIsLost) {
 }
 
 }  // namespace
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

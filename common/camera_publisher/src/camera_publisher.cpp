@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cstring>
 
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/runtime/time.hpp"
 
 namespace vigor::camera_publisher {
@@ -34,7 +34,7 @@ std::string CameraPublisher::topic(std::string_view leaf) const {
 }
 
 void CameraPublisher::publish_info(const geometry::CameraIntrinsics& intrinsics) {
-  msg::CameraInfo info = convert::to_camera_info(intrinsics);
+  msg::CameraInfo info = msg_convert::to_camera_info(intrinsics);
   info.header().stamp_ns(runtime::now_ns());
   info.header().frame_id(frame_id_);
   info_pub_.publish(info);

@@ -1,4 +1,4 @@
-#include "vigor/link/connection.hpp"
+#include "vigor/controller_link/connection.hpp"
 
 #include <poll.h>
 #include <sys/socket.h>
@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace vigor::link {
+namespace vigor::controller_link {
 
 Connection::Connection(Socket socket, std::string peer)
     : socket_(std::move(socket)), peer_(std::move(peer)) {}
@@ -78,4 +78,4 @@ std::vector<Message> Connection::receive(std::chrono::milliseconds timeout) {
   return messages;
 }
 
-}  // namespace vigor::link
+}  // namespace vigor::controller_link

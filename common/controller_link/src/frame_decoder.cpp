@@ -1,10 +1,10 @@
-#include "vigor/link/frame_decoder.hpp"
+#include "vigor/controller_link/frame_decoder.hpp"
 
 #include <cstdio>
 
 #include "wire.hpp"
 
-namespace vigor::link {
+namespace vigor::controller_link {
 
 namespace {
 std::string hex32(uint32_t v) {
@@ -85,4 +85,4 @@ void FrameDecoder::reset() {
   error_.clear();
 }
 
-}  // namespace vigor::link
+}  // namespace vigor::controller_link

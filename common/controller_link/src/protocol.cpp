@@ -1,4 +1,4 @@
-#include "vigor/link/protocol.hpp"
+#include "vigor/controller_link/protocol.hpp"
 
 #include <zlib.h>
 
@@ -6,7 +6,7 @@
 
 #include "wire.hpp"
 
-namespace vigor::link {
+namespace vigor::controller_link {
 
 namespace wire {
 
@@ -235,4 +235,4 @@ std::vector<uint8_t> encode(const Message& message) {
   return out;
 }
 
-}  // namespace vigor::link
+}  // namespace vigor::controller_link

@@ -1,4 +1,4 @@
-#include "vigor/link/socket.hpp"
+#include "vigor/controller_link/socket.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -13,7 +13,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace vigor::link {
+namespace vigor::controller_link {
 
 namespace {
 
@@ -127,4 +127,4 @@ Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::millisec
   return s;
 }
 
-}  // namespace vigor::link
+}  // namespace vigor::controller_link

@@ -7,9 +7,9 @@
 #include <cstring>
 #include <vector>
 
-#include "vigor/link/protocol.hpp"
+#include "vigor/controller_link/protocol.hpp"
 
-namespace vigor::link::wire {
+namespace vigor::controller_link::wire {
 
 class Writer {
  public:
@@ -68,4 +68,4 @@ void write_payload(const Payload& payload, Writer& w);
 // Throws ProtocolError (unknown type, wrong length, bad field).
 Payload read_payload(MessageType type, const uint8_t* data, size_t size);
 
-}  // namespace vigor::link::wire
+}  // namespace vigor::controller_link::wire

@@ -1,10 +1,10 @@
-#include "vigor/raw/raw_publisher.hpp"
+#include "vigor/dds_raw/raw_publisher.hpp"
 
 #include <algorithm>
 
-#include "vigor/raw/raw_subscriber.hpp"
+#include "vigor/dds_raw/raw_subscriber.hpp"
 
-namespace vigor::raw {
+namespace vigor::dds_raw {
 
 using namespace eprosima::fastdds::dds;
 
@@ -56,4 +56,4 @@ int RawPublisher::matched() const {
   return status.current_count;
 }
 
-}  // namespace vigor::raw
+}  // namespace vigor::dds_raw

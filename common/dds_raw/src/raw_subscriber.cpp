@@ -1,4 +1,4 @@
-#include "vigor/raw/raw_subscriber.hpp"
+#include "vigor/dds_raw/raw_subscriber.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -7,7 +7,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-namespace vigor::raw {
+namespace vigor::dds_raw {
 
 using namespace eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -116,4 +116,4 @@ void RawSubscriber::on_requested_incompatible_qos(DataReader*,
                s.last_policy_id);
 }
 
-}  // namespace vigor::raw
+}  // namespace vigor::dds_raw

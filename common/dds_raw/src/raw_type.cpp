@@ -1,8 +1,8 @@
-#include "vigor/raw/raw_type.hpp"
+#include "vigor/dds_raw/raw_type.hpp"
 
 #include <cstring>
 
-namespace vigor::raw {
+namespace vigor::dds_raw {
 
 using eprosima::fastrtps::rtps::InstanceHandle_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
@@ -48,4 +48,4 @@ bool is_raw(const eprosima::fastdds::dds::TopicDataType* type) {
   return dynamic_cast<const RawTopicDataType*>(type) != nullptr;
 }
 
-}  // namespace vigor::raw
+}  // namespace vigor::dds_raw

@@ -1,4 +1,4 @@
-#include "vigor/raw/topic_graph.hpp"
+#include "vigor/dds_raw/topic_graph.hpp"
 
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-namespace vigor::raw {
+namespace vigor::dds_raw {
 
 using namespace eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::GUID_t;
@@ -278,4 +278,4 @@ uint64_t TopicGraph::wait_for_change(uint64_t seen, std::chrono::milliseconds ti
   return generation_;
 }
 
-}  // namespace vigor::raw
+}  // namespace vigor::dds_raw

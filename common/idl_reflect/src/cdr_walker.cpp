@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-namespace vigor::reflect::detail {
+namespace vigor::idl_reflect::detail {
 
 namespace {
 
@@ -317,4 +317,4 @@ Json CdrWalker::follow(const Type& type, const std::vector<FieldPath::Step>& ste
   return out;
 }
 
-}  // namespace vigor::reflect::detail
+}  // namespace vigor::idl_reflect::detail

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "vigor/reflect/decode.hpp"
-#include "vigor/reflect/field_path.hpp"
+#include "vigor/idl_reflect/decode.hpp"
+#include "vigor/idl_reflect/field_path.hpp"
 
-namespace vigor::reflect::detail {
+namespace vigor::idl_reflect::detail {
 
 class CdrWalker {
  public:
@@ -53,4 +53,4 @@ class CdrWalker {
 // sequence count against the bytes left.
 size_t min_size(const Type& type);
 
-}  // namespace vigor::reflect::detail
+}  // namespace vigor::idl_reflect::detail

@@ -1,8 +1,8 @@
-#include "vigor/reflect/decode.hpp"
+#include "vigor/idl_reflect/decode.hpp"
 
 #include "cdr_walker.hpp"
 
-namespace vigor::reflect {
+namespace vigor::idl_reflect {
 
 Json decode(const Type& type, std::span<const uint8_t> payload, const DecodeOptions& options) {
   detail::CdrWalker walker(payload, options, type.describe());
@@ -16,4 +16,4 @@ Json decode(const Schema& schema, std::string_view type_name, std::span<const ui
   return decode(schema.at(type_name), payload, options);
 }
 
-}  // namespace vigor::reflect
+}  // namespace vigor::idl_reflect

@@ -1,10 +1,10 @@
-#include "vigor/reflect/field_path.hpp"
+#include "vigor/idl_reflect/field_path.hpp"
 
 #include <cctype>
 
 #include "cdr_walker.hpp"
 
-namespace vigor::reflect {
+namespace vigor::idl_reflect {
 
 namespace {
 
@@ -99,4 +99,4 @@ std::optional<double> extract_number(const FieldPath& path, std::span<const uint
   return std::nullopt;
 }
 
-}  // namespace vigor::reflect
+}  // namespace vigor::idl_reflect

@@ -4,9 +4,9 @@
 #include <cerrno>
 #include <cstdlib>
 
-#include "vigor/reflect/schema.hpp"
+#include "vigor/idl_reflect/schema.hpp"
 
-namespace vigor::reflect::detail {
+namespace vigor::idl_reflect::detail {
 
 namespace {
 
@@ -225,4 +225,4 @@ std::string describe(const Token& token) {
   return "?";
 }
 
-}  // namespace vigor::reflect::detail
+}  // namespace vigor::idl_reflect::detail

@@ -5,7 +5,7 @@
 #include <string_view>
 #include <vector>
 
-namespace vigor::reflect::detail {
+namespace vigor::idl_reflect::detail {
 
 struct Token {
   enum class Kind { kIdentifier, kInteger, kFloat, kString, kChar, kPunct, kEnd };
@@ -23,4 +23,4 @@ std::vector<Token> tokenize(std::string_view text, const std::string& origin);
 
 std::string describe(const Token& token);  // "identifier 'foo'", "'}'", "end of input"
 
-}  // namespace vigor::reflect::detail
+}  // namespace vigor::idl_reflect::detail

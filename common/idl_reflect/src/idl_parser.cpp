@@ -5,9 +5,9 @@
 #include <set>
 
 #include "idl_lexer.hpp"
-#include "vigor/reflect/schema.hpp"
+#include "vigor/idl_reflect/schema.hpp"
 
-namespace vigor::reflect {
+namespace vigor::idl_reflect {
 
 namespace {
 
@@ -585,4 +585,4 @@ Schema Schema::parse(std::string_view idl_text, const std::string& origin) {
   return schema;
 }
 
-}  // namespace vigor::reflect
+}  // namespace vigor::idl_reflect

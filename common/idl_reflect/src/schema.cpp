@@ -1,6 +1,6 @@
-#include "vigor/reflect/schema.hpp"
+#include "vigor/idl_reflect/schema.hpp"
 
-namespace vigor::reflect {
+namespace vigor::idl_reflect {
 
 size_t size_of(Primitive p) {
   switch (p) {
@@ -134,4 +134,4 @@ void Schema::set_constant(const std::string& scoped_name, ConstValue value) {
   constants_[scoped_name] = std::move(value);
 }
 
-}  // namespace vigor::reflect
+}  // namespace vigor::idl_reflect

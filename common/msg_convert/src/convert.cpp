@@ -1,10 +1,10 @@
-#include "vigor/convert/convert.hpp"
+#include "vigor/msg_convert/convert.hpp"
 
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-namespace vigor::convert {
+namespace vigor::msg_convert {
 
 std::optional<Eigen::Isometry3d> pose_of(const msg::TrackedPose& m, std::string* why) {
   const auto& t = m.translation();
@@ -172,4 +172,4 @@ void fill_image(msg::Image& m, const cv::Mat& image, const std::string& encoding
   for (int r = 0; r < image.rows; ++r) std::memcpy(m.data().data() + r * row, image.ptr(r), row);
 }
 
-}  // namespace vigor::convert
+}  // namespace vigor::msg_convert

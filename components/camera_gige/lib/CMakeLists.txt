@@ -1,4 +1,4 @@
-vigor_add_library(vigor_gige_capture
+vigor_add_library(vigor_camera_gige
   SOURCES
     src/aravis_support.cpp
     src/camera_config.cpp
@@ -6,4 +6,4 @@ vigor_add_library(vigor_gige_capture
     src/clock_offset.cpp
     src/gige_camera.cpp
     src/pixel_format.cpp
-  DEPS PkgConfig::ARAVIS spdlog::spdlog vigor_parameters Threads::Threads)
+  DEPS PkgConfig::ARAVIS spdlog::spdlog vigor_runtime_parameters Threads::Threads)

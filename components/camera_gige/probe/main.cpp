@@ -1,4 +1,4 @@
-// vigor-camera-probe: commission a GigE Vision camera. Opens it by address, serial number or
+// vigor_camera_probe: commission a GigE Vision camera. Opens it by address, serial number or
 // Aravis id, prints its features, captures N frames and reports frame rate, bandwidth and losses.
 
 #include <spdlog/spdlog.h>
@@ -14,13 +14,13 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <vigor/gige/gige_camera.hpp>
+#include <vigor/camera_gige/gige_camera.hpp>
 #include <vigor/runtime/parameters.hpp>
 
 namespace {
 
-using vigor::gige::CameraConfig;
-using vigor::gige::GigeCamera;
+using vigor::camera_gige::CameraConfig;
+using vigor::camera_gige::GigeCamera;
 
 struct Measurement {
   std::mutex mutex;
@@ -49,7 +49,7 @@ double percentile(std::vector<double> v, double q) {
 }
 
 void print_devices() {
-  const auto devices = vigor::gige::discover_cameras();
+  const auto devices = vigor::camera_gige::discover_cameras();
   if (devices.empty()) std::cout << "no GigE Vision camera discovered\n";
   for (const auto& d : devices) {
     std::cout << d.id << "  vendor=" << d.vendor << " model=" << d.model << " serial=" << d.serial
@@ -73,11 +73,11 @@ void print_features(const GigeCamera& camera) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "vigor-camera-probe: open a GigE Vision camera (IP address, serial number or Aravis id), "
+      "vigor_camera_probe: open a GigE Vision camera (IP address, serial number or Aravis id), "
       "print its features, capture N frames and report frames/s, MB/s and failed frames."};
   CameraConfig config;
-  vigor::runtime::Parameters parameters("vigor-camera-probe");
-  vigor::gige::declare_parameters(parameters, config);
+  vigor::runtime::Parameters parameters("vigor_camera_probe");
+  vigor::camera_gige::declare_parameters(parameters, config);
 
   std::string device;
   std::string config_file;
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
 
     Measurement m;
     m.latency_us.reserve(static_cast<std::size_t>(frames));
-    camera.start([&](const vigor::gige::FrameView& frame) {
+    camera.start([&](const vigor::camera_gige::FrameView& frame) {
       const std::int64_t now = now_ns();
       std::lock_guard lock(m.mutex);
       if (m.frames >= static_cast<std::size_t>(frames)) return;

@@ -1,6 +1,6 @@
 # The tracking step as a plain library (no DDS): node sampling, 1-D edge search, motion fields,
 # robust normal equations, quality/LOST detection, initialisation, and the EdgeTracker loop.
-vigor_add_library(vigor_edge_tracking
+vigor_add_library(vigor_edge_tracker
   SOURCES
     src/node_sampler.cpp
     src/image_sampling.cpp
@@ -17,5 +17,5 @@ vigor_add_library(vigor_edge_tracking
     src/bsp_visibility.cpp
     src/edge_tracker.cpp
     src/tracker_parameters.cpp
-  PUBLIC_DEPS vigor_geometry vigor_scene vigor_parameters Eigen3::Eigen ${OpenCV_LIBS}
+  PUBLIC_DEPS vigor_geometry vigor_scene vigor_runtime_parameters Eigen3::Eigen ${OpenCV_LIBS}
   DEPS spdlog::spdlog)

@@ -1,6 +1,6 @@
-# vigor_gateway_core: screws to joint velocities, motion guards, the mode machine and its motion
+# vigor_robot_gateway: screws to joint velocities, motion guards, the mode machine and its motion
 # sources, and the controller link client, without DDS (components/robot_gateway/main.cpp wires it to topics).
-vigor_add_library(vigor_gateway_core
+vigor_add_library(vigor_robot_gateway
   SOURCES
     src/gateway_parameters.cpp
     src/screw_mapper.cpp
@@ -13,5 +13,5 @@ vigor_add_library(vigor_gateway_core
     src/mode_machine.cpp
     src/gateway_core.cpp
     src/controller_client.cpp
-  PUBLIC_DEPS vigor_kinematics vigor_controller_link vigor_parameters Eigen3::Eigen Threads::Threads
+  PUBLIC_DEPS vigor_kinematics vigor_controller_link vigor_runtime_parameters Eigen3::Eigen Threads::Threads
   DEPS vigor_geometry spdlog::spdlog)

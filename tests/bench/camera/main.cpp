@@ -1,6 +1,6 @@
 // vigor_bench_camera: gige_sim -> camera_gige -> DDS subscriber, each its own process, for
 // 640x480 and 2048x2048 Mono8 at the highest sustained rate (issue 5, item 4), beside the same
-// stream measured at the Aravis callback alone (vigor-camera-probe), so that what camera_gige and
+// stream measured at the Aravis callback alone (vigor_camera_probe), so that what camera_gige and
 // DDS add is visible. One JSON object per case on stdout with --json; a table on stderr.
 #include <limits.h>
 #include <spdlog/spdlog.h>

@@ -89,12 +89,12 @@ std::unique_ptr<Child> start_gige_sim(const RunSpec& spec) {
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.3f", spec.rate_hz);
   auto sim = std::make_unique<Child>(
-      std::vector<std::string>{spec.bin_dir + "/vigor-gige-sim", "-i", kAddress, "-s", "VIGORBENCH",
+      std::vector<std::string>{spec.bin_dir + "/gige_sim", "-i", kAddress, "-s", "VIGORBENCH",
                                "--width", std::to_string(spec.width), "--height",
                                std::to_string(spec.height), "--frame-rate", rate},
       spec.verbose, "gige_sim");
   if (!wait_for([] { return gvcp_in_use(); }, 10s)) {
-    throw std::runtime_error("vigor-gige-sim did not start serving: " + sim->tail());
+    throw std::runtime_error("gige_sim did not start serving: " + sim->tail());
   }
   return sim;
 }
@@ -229,7 +229,7 @@ RunResult run_aravis(const RunSpec& spec) {
     return result;
   }
   const int n = std::max(10, static_cast<int>(spec.rate_hz * (spec.warmup_s + spec.measure_s)));
-  Child probe({spec.bin_dir + "/vigor-camera-probe", "-d", kAddress, "-n", std::to_string(n),
+  Child probe({spec.bin_dir + "/vigor_camera_probe", "-d", kAddress, "-n", std::to_string(n),
                "--packet-size", std::to_string(spec.packet_size), "--set",
                "capture.buffer_count=16", "--json"},
               spec.verbose, "probe");
@@ -238,7 +238,7 @@ RunResult run_aravis(const RunSpec& spec) {
   sim->process->stop();
   if (!status) {
     probe.process->stop();
-    result.error = "vigor-camera-probe did not finish: " + probe.tail();
+    result.error = "vigor_camera_probe did not finish: " + probe.tail();
     return result;
   }
   for (const auto& line : probe.all()) {
@@ -257,7 +257,7 @@ RunResult run_aravis(const RunSpec& spec) {
     }
   }
   if (!result.ok && result.error.empty()) {
-    result.error = "vigor-camera-probe " + status->describe() + ": " + probe.tail();
+    result.error = "vigor_camera_probe " + status->describe() + ": " + probe.tail();
   }
   return result;
 }

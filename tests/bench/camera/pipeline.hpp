@@ -1,7 +1,7 @@
 #pragma once
 // One measurement of the camera pipeline on loopback, every stage its own process:
-//   dds:    vigor-gige-sim -> (GigE Vision) -> camera_gige -> (DDS, loaned frames) -> this process
-//   aravis: vigor-gige-sim -> (GigE Vision) -> vigor-camera-probe (the Aravis callback alone)
+//   dds:    gige_sim -> (GigE Vision) -> camera_gige -> (DDS, loaned frames) -> this process
+//   aravis: gige_sim -> (GigE Vision) -> vigor_camera_probe (the Aravis callback alone)
 // Latency is the frame's exposure stamp (camera time mapped to host time) to its delivery.
 
 #include <cstdint>

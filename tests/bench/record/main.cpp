@@ -131,7 +131,7 @@ ordered_json run_case(const Case& c, const Settings& s) {
 
   Lines recorder_out(s.verbose), publisher_out(s.verbose);
   runtime::ChildProcess recorder(
-      runtime::ProcessSpec{{s.bin_dir + "/vigor-record", "--domain", domain, "-o", file.string(),
+      runtime::ProcessSpec{{s.bin_dir + "/vigor_record", "--domain", domain, "-o", file.string(),
                             "--compression", s.compression, "--topics", "bench/*"},
                            {},
                            recorder_out.sink(),
@@ -169,7 +169,7 @@ ordered_json run_case(const Case& c, const Settings& s) {
   const auto rss = bench_record::peak_rss_mb(recorder.pid());
   recorder.send_signal(SIGINT);
   const auto recorder_status = recorder.wait_for(std::chrono::seconds(120));
-  if (!recorder_status || !recorder_status->success()) return fail("vigor-record failed");
+  if (!recorder_status || !recorder_status->success()) return fail("vigor_record failed");
 
   const auto published = ordered_json::parse(publisher_out.last_starting_with('{'));
   const std::uint64_t images_published = published["images"];
@@ -227,7 +227,7 @@ ordered_json run_case(const Case& c, const Settings& s) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "vigor_bench_record: the vigor-record process recording 640x480 Mono8 at 100 Hz "
+      "vigor_bench_record: the vigor_record process recording 640x480 Mono8 at 100 Hz "
       "plus screws at 250 Hz, then 2448x2048 at 20 Hz plus screws, from a publisher "
       "process. One JSON line per case."};
   Settings s;

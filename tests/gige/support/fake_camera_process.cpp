@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace vigor::gige::testing {
+namespace vigor::camera_gige::testing {
 
 namespace {
 
@@ -84,4 +84,4 @@ void FakeCameraProcess::kill() {
   process_.reset();
 }
 
-}  // namespace vigor::gige::testing
+}  // namespace vigor::camera_gige::testing

@@ -10,12 +10,12 @@
 #include "vigor/runtime/process.hpp"
 #include "vigor/test/output_lines.hpp"
 
-namespace vigor::gige::testing {
+namespace vigor::camera_gige::testing {
 
 struct FakeCameraOptions {
   std::string serial = "VIGORTEST";
   double packet_loss_per_thousand = 0.0;
-  // Another program taking the same -i/-s/-r flags (vigor-gige-sim); empty: the stock one.
+  // Another program taking the same -i/-s/-r flags (gige_sim); empty: the stock one.
   std::string program;
   std::vector<std::string> extra_args;
 };
@@ -54,4 +54,4 @@ bool gvcp_port_in_use();
 // Path of a program in $VIGOR_BIN_DIR (build/bin).
 std::string bin_path(const std::string& program);
 
-}  // namespace vigor::gige::testing
+}  // namespace vigor::camera_gige::testing

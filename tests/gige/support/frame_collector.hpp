@@ -9,9 +9,9 @@
 #include <mutex>
 #include <string>
 #include <vector>
-#include <vigor/gige/gige_camera.hpp>
+#include <vigor/camera_gige/gige_camera.hpp>
 
-namespace vigor::gige::testing {
+namespace vigor::camera_gige::testing {
 
 struct FrameRecord {
   std::uint64_t frame_id = 0;
@@ -66,4 +66,4 @@ class FrameCollector {
   std::vector<FrameRecord> records_;
 };
 
-}  // namespace vigor::gige::testing
+}  // namespace vigor::camera_gige::testing

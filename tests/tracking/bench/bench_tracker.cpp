@@ -9,8 +9,8 @@
 #include <vector>
 
 #include <vigor/scene/renderer.hpp>
-#include <vigor/tracking/bsp_visibility.hpp>
-#include <vigor/tracking/edge_tracker.hpp>
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
 
 #include "../scene_views.hpp"
 
@@ -18,21 +18,21 @@ namespace {
 
 using namespace vigor;
 
-using tracking::testing::look_at;
+using edge_tracker::testing::look_at;
 
 struct Fixture {
   Fixture()
-      : model(scene::load_obj(tracking::testing::ship_part_path())),
+      : model(scene::load_obj(edge_tracker::testing::ship_part_path())),
         camera(geometry::CameraIntrinsics{}),
         truth(look_at({0.17, -0.24, 0.27}, {0.0, 0.0, 0.01})),
-        visibility(std::make_shared<tracking::BspVisibility>(model)) {
+        visibility(std::make_shared<edge_tracker::BspVisibility>(model)) {
     scene::SceneRenderer renderer(model, camera, {});
     image = renderer.render(truth).image;
   }
   scene::Model model;
   geometry::CameraModel camera;
   Eigen::Isometry3d truth;
-  std::shared_ptr<tracking::BspVisibility> visibility;
+  std::shared_ptr<edge_tracker::BspVisibility> visibility;
   cv::Mat image;
 };
 
@@ -44,9 +44,9 @@ Fixture& fixture() {
 void BM_TrackStep(benchmark::State& state) {
   spdlog::set_level(spdlog::level::warn);
   Fixture& f = fixture();
-  tracking::EdgeTracker tracker(f.visibility, f.camera);
+  edge_tracker::EdgeTracker tracker(f.visibility, f.camera);
   tracker.initialise(f.truth);
-  tracking::TrackResult r;
+  edge_tracker::TrackResult r;
   for (auto _ : state) {
     r = tracker.track(f.image);
     benchmark::DoNotOptimize(r);
@@ -84,16 +84,16 @@ void BM_TrackStepMoving(benchmark::State& state) {
   spdlog::set_level(spdlog::level::warn);
   static MovingFixture m;
   Fixture& f = fixture();
-  tracking::EdgeTracker tracker(f.visibility, f.camera);
+  edge_tracker::EdgeTracker tracker(f.visibility, f.camera);
   tracker.initialise(m.truths.front());
-  tracking::TrackResult r;
+  edge_tracker::TrackResult r;
   int frame = 0, direction = 1;
   double iterations = 0, steps = 0, lost = 0;
   for (auto _ : state) {
     r = tracker.track(m.images[frame]);
     benchmark::DoNotOptimize(r);
     iterations += r.iterations;
-    lost += r.status == tracking::TrackStatus::kLost;
+    lost += r.status == edge_tracker::TrackStatus::kLost;
     ++steps;
     if (frame + direction < 0 || frame + direction >= MovingFixture::kFrames) direction = -direction;
     frame += direction;
@@ -119,7 +119,7 @@ BENCHMARK(BM_BspVisibility)->Unit(benchmark::kMicrosecond);
 void BM_NodeSampling(benchmark::State& state) {
   Fixture& f = fixture();
   const auto segments = f.visibility->visible_segments(f.truth, f.camera);
-  const tracking::NodeSampler sampler;
+  const edge_tracker::NodeSampler sampler;
   size_t nodes = 0;
   for (auto _ : state) {
     const auto n = sampler.sample(segments, f.truth, f.camera);
@@ -132,9 +132,9 @@ BENCHMARK(BM_NodeSampling)->Unit(benchmark::kMicrosecond);
 
 void BM_EdgeSearches(benchmark::State& state) {
   Fixture& f = fixture();
-  const auto nodes = tracking::NodeSampler().sample(
+  const auto nodes = edge_tracker::NodeSampler().sample(
       f.visibility->visible_segments(f.truth, f.camera), f.truth, f.camera);
-  const tracking::EdgeSearch search;
+  const edge_tracker::EdgeSearch search;
   for (auto _ : state) {
     for (const auto& node : nodes) {
       benchmark::DoNotOptimize(search.search(f.image, node.pixel, node.normal));
@@ -146,13 +146,13 @@ BENCHMARK(BM_EdgeSearches)->Unit(benchmark::kMicrosecond);
 
 void BM_RobustSolve(benchmark::State& state) {
   Fixture& f = fixture();
-  std::vector<tracking::Measurement> measurements;
-  const tracking::EdgeSearch search;
-  for (const auto& node : tracking::NodeSampler().sample(
+  std::vector<edge_tracker::Measurement> measurements;
+  const edge_tracker::EdgeSearch search;
+  for (const auto& node : edge_tracker::NodeSampler().sample(
            f.visibility->visible_segments(f.truth, f.camera), f.truth, f.camera)) {
     measurements.push_back({node, search.search(f.image, node.pixel, node.normal)});
   }
-  const tracking::PoseSolver solver;
+  const edge_tracker::PoseSolver solver;
   for (auto _ : state) {
     benchmark::DoNotOptimize(solver.solve(measurements, f.truth, f.camera));
   }

@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-namespace vigor::gige::detail {
+namespace vigor::camera_gige::detail {
 
 namespace {
 
@@ -148,4 +148,4 @@ std::vector<FeatureInfo> list_features(ArvDevice* device) {
   return out;
 }
 
-}  // namespace vigor::gige::detail
+}  // namespace vigor::camera_gige::detail

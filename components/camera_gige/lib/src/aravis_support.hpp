@@ -1,5 +1,5 @@
 #pragma once
-// Small RAII and error helpers over Aravis' C API (private to vigor_gige_capture).
+// Small RAII and error helpers over Aravis' C API (private to vigor_camera_gige).
 
 #include <arv.h>
 
@@ -8,10 +8,10 @@
 #include <utility>
 #include <vector>
 
-#include "vigor/gige/errors.hpp"
-#include "vigor/gige/gige_camera.hpp"
+#include "vigor/camera_gige/errors.hpp"
+#include "vigor/camera_gige/gige_camera.hpp"
 
-namespace vigor::gige::detail {
+namespace vigor::camera_gige::detail {
 
 struct GObjectUnref {
   void operator()(void* object) const {
@@ -62,4 +62,4 @@ std::vector<std::pair<std::string, std::string>> parse_feature_assignments(const
 
 std::vector<FeatureInfo> list_features(ArvDevice* device);
 
-}  // namespace vigor::gige::detail
+}  // namespace vigor::camera_gige::detail

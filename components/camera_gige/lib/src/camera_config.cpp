@@ -1,8 +1,8 @@
-#include "vigor/gige/camera_config.hpp"
+#include "vigor/camera_gige/camera_config.hpp"
 
 #include <vigor/runtime/parameters.hpp>
 
-namespace vigor::gige {
+namespace vigor::camera_gige {
 
 void declare_parameters(runtime::Parameters& p, CameraConfig& c, const std::string& prefix) {
   const auto key = [&](const char* name) { return prefix + name; };
@@ -51,4 +51,4 @@ void declare_parameters(runtime::Parameters& p, CameraConfig& c, const std::stri
             {0.1, 3600.0});
 }
 
-}  // namespace vigor::gige
+}  // namespace vigor::camera_gige

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cctype>
 
-#include "vigor/gige/pixel_format.hpp"
+#include "vigor/camera_gige/pixel_format.hpp"
 
-namespace vigor::gige::detail {
+namespace vigor::camera_gige::detail {
 
 namespace {
 
@@ -278,4 +278,4 @@ void CameraSession::on_control_lost(ArvDevice* /*device*/, gpointer self) {
   static_cast<CameraSession*>(self)->control_lost_.store(true);
 }
 
-}  // namespace vigor::gige::detail
+}  // namespace vigor::camera_gige::detail

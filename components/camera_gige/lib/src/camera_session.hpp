@@ -6,10 +6,10 @@
 #include <cstdint>
 
 #include "aravis_support.hpp"
-#include "vigor/gige/camera_config.hpp"
-#include "vigor/gige/gige_camera.hpp"
+#include "vigor/camera_gige/camera_config.hpp"
+#include "vigor/camera_gige/gige_camera.hpp"
 
-namespace vigor::gige::detail {
+namespace vigor::camera_gige::detail {
 
 struct StreamCounters {
   std::uint64_t completed = 0;
@@ -65,4 +65,4 @@ class CameraSession {
   DeviceInfo info_;
 };
 
-}  // namespace vigor::gige::detail
+}  // namespace vigor::camera_gige::detail

@@ -1,6 +1,6 @@
-#include "vigor/gige/clock_offset.hpp"
+#include "vigor/camera_gige/clock_offset.hpp"
 
-namespace vigor::gige {
+namespace vigor::camera_gige {
 
 std::int64_t ClockOffsetEstimator::to_host(std::int64_t camera_ns, std::int64_t host_receive_ns) {
   const std::int64_t offset = host_receive_ns - camera_ns;
@@ -11,4 +11,4 @@ std::int64_t ClockOffsetEstimator::to_host(std::int64_t camera_ns, std::int64_t 
   return camera_ns + samples_.front().offset_ns;
 }
 
-}  // namespace vigor::gige
+}  // namespace vigor::camera_gige

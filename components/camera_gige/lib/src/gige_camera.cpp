@@ -1,4 +1,4 @@
-#include "vigor/gige/gige_camera.hpp"
+#include "vigor/camera_gige/gige_camera.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -8,10 +8,10 @@
 
 #include "aravis_support.hpp"
 #include "camera_session.hpp"
-#include "vigor/gige/clock_offset.hpp"
-#include "vigor/gige/pixel_format.hpp"
+#include "vigor/camera_gige/clock_offset.hpp"
+#include "vigor/camera_gige/pixel_format.hpp"
 
-namespace vigor::gige {
+namespace vigor::camera_gige {
 
 namespace {
 
@@ -334,4 +334,4 @@ void GigeCamera::Impl::publish_statistics(bool force) {
   stats.connected = session != nullptr;
 }
 
-}  // namespace vigor::gige
+}  // namespace vigor::camera_gige

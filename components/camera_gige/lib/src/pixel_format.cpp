@@ -1,9 +1,9 @@
-#include "vigor/gige/pixel_format.hpp"
+#include "vigor/camera_gige/pixel_format.hpp"
 
 #include <array>
 #include <string>
 
-namespace vigor::gige {
+namespace vigor::camera_gige {
 
 namespace {
 
@@ -59,4 +59,4 @@ std::string supported_pixel_format_names() {
   return names;
 }
 
-}  // namespace vigor::gige
+}  // namespace vigor::camera_gige

@@ -1,6 +1,6 @@
-#include "vigor/tracking/bsp_visibility.hpp"
+#include "vigor/edge_tracker/bsp_visibility.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 BspVisibility::BspVisibility(scene::Model model, scene::VisibilityOptions options)
     : model_(std::make_unique<const scene::Model>(std::move(model))),
@@ -16,4 +16,4 @@ std::vector<ModelSegment> BspVisibility::visible_segments(
   return out;
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

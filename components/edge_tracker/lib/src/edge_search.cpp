@@ -1,4 +1,4 @@
-#include "vigor/tracking/edge_search.hpp"
+#include "vigor/edge_tracker/edge_search.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 
 #include "image_sampling.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 namespace {
 
@@ -190,4 +190,4 @@ void EdgeSearch::search_into(const cv::Mat& gray, const Eigen::Vector2d& pixel,
   }
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

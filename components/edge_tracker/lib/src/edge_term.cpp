@@ -1,10 +1,10 @@
-#include "vigor/tracking/edge_term.hpp"
+#include "vigor/edge_tracker/edge_term.hpp"
 
 #include <cmath>
-#include <vigor/tracking/motion_field.hpp>
-#include <vigor/tracking/robust_weights.hpp>
+#include <vigor/edge_tracker/motion_field.hpp>
+#include <vigor/edge_tracker/robust_weights.hpp>
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 template <int N>
 EdgeTerm<N>::EdgeTerm(const std::vector<Measurement>& measurements, RobustWeighting weighting)
@@ -90,4 +90,4 @@ void EdgeTerm<N>::add_to(NormalEquations<N>& equations, double pixel_variance) c
 template class EdgeTerm<6>;
 template class EdgeTerm<10>;
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

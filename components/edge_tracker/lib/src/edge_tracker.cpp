@@ -1,11 +1,11 @@
-#include "vigor/tracking/edge_tracker.hpp"
+#include "vigor/edge_tracker/edge_tracker.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <map>
 #include <stdexcept>
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 namespace {
 
@@ -225,4 +225,4 @@ TrackResult EdgeTracker::track(const cv::Mat& gray) {
   return result;
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

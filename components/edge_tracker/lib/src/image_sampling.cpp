@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace vigor::tracking::detail {
+namespace vigor::edge_tracker::detail {
 
 double bilinear(const cv::Mat& gray, double x, double y) {
   const int max_x = gray.cols - 1, max_y = gray.rows - 1;
@@ -25,4 +25,4 @@ Eigen::Vector2d gradient(const cv::Mat& gray, const Eigen::Vector2d& p) {
                                bilinear(gray, p.x(), p.y() + 1) - bilinear(gray, p.x(), p.y() - 1));
 }
 
-}  // namespace vigor::tracking::detail
+}  // namespace vigor::edge_tracker::detail

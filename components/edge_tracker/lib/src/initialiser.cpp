@@ -1,4 +1,4 @@
-#include "vigor/tracking/initialiser.hpp"
+#include "vigor/edge_tracker/initialiser.hpp"
 
 #include <cmath>
 #include <opencv2/calib3d.hpp>
@@ -6,7 +6,7 @@
 
 #include <vigor/geometry/se3.hpp>
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 PnpResult pose_from_correspondences(const std::vector<Eigen::Vector2d>& pixels,
                                     const std::vector<Eigen::Vector3d>& points_object,
@@ -71,4 +71,4 @@ PnpResult pose_from_correspondences(const std::vector<Eigen::Vector2d>& pixels,
   return out;
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -1,9 +1,9 @@
-#include "vigor/tracking/intrinsics_filter.hpp"
+#include "vigor/edge_tracker/intrinsics_filter.hpp"
 
 #include <Eigen/Cholesky>
 #include <stdexcept>
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 IntrinsicsFilter::IntrinsicsFilter(const geometry::CameraIntrinsics& calibration,
                                    IntrinsicsFilterConfig config)
@@ -41,4 +41,4 @@ Eigen::Vector4d IntrinsicsFilter::standard_deviations() const {
   return prior_.information.ldlt().solve(Eigen::Matrix4d::Identity()).diagonal().cwiseSqrt();
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

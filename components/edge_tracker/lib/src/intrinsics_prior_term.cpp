@@ -1,6 +1,6 @@
-#include "vigor/tracking/intrinsics_prior_term.hpp"
+#include "vigor/edge_tracker/intrinsics_prior_term.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 Eigen::Vector4d intrinsics_vector(const geometry::CameraIntrinsics& k) {
   return {k.fx, k.fy, k.cx, k.cy};
@@ -17,4 +17,4 @@ void IntrinsicsPriorTerm::add_to(NormalEquations<10>& equations, double pixel_va
   equations.O.tail<4>() += pixel_variance * (prior_.information * offset_);
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -1,6 +1,6 @@
-#include "vigor/tracking/motion_field.hpp"
+#include "vigor/edge_tracker/motion_field.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 bool pose_motion_fields(const geometry::CameraModel& camera,
                         const Eigen::Isometry3d& camera_from_object,
@@ -46,4 +46,4 @@ geometry::CameraIntrinsics with_intrinsics_step(const geometry::CameraIntrinsics
   return out;
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

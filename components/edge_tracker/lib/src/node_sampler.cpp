@@ -1,10 +1,10 @@
-#include "vigor/tracking/node_sampler.hpp"
+#include "vigor/edge_tracker/node_sampler.hpp"
 
 #include <cmath>
 #include <stdexcept>
-#include <vigor/tracking/motion_field.hpp>
+#include <vigor/edge_tracker/motion_field.hpp>
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 namespace {
 
@@ -155,4 +155,4 @@ void NodeSampler::sample_segment(const ModelSegment& segment,
   }
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

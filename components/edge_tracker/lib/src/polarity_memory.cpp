@@ -1,9 +1,9 @@
-#include "vigor/tracking/polarity_memory.hpp"
+#include "vigor/edge_tracker/polarity_memory.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 PolarityMemory::PolarityMemory(PolarityConfig config) : config_(config) {
   if (!(config_.learning_rate > 0 && config_.learning_rate <= 1) ||
@@ -34,4 +34,4 @@ int PolarityMemory::known_edges() const {
   return count;
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

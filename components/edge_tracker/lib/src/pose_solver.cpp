@@ -1,13 +1,13 @@
-#include "vigor/tracking/pose_solver.hpp"
+#include "vigor/edge_tracker/pose_solver.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <array>
 #include <cmath>
 #include <stdexcept>
-#include <vigor/tracking/motion_field.hpp>
+#include <vigor/edge_tracker/motion_field.hpp>
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 PoseSolver::PoseSolver(PoseSolverConfig config) : config_(config) {
   if (config_.max_iterations < 1 || !(config_.min_sigma_px > 0) || !(config_.tukey_c > 0) ||
@@ -158,4 +158,4 @@ template PoseSolution PoseSolver::solve_terms<10>(std::span<MeasurementTerm<10>*
                                                   const Eigen::Isometry3d&,
                                                   const geometry::CameraModel&) const;
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

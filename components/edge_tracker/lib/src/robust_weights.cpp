@@ -1,9 +1,9 @@
-#include "vigor/tracking/robust_weights.hpp"
+#include "vigor/edge_tracker/robust_weights.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 namespace {
 
@@ -38,4 +38,4 @@ double robust_sigma_in_place(std::vector<double>& residuals, double floor) {
   return std::max(floor, kMadToSigma * median_in_place(residuals));
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -1,4 +1,4 @@
-#include "vigor/tracking/track_quality.hpp"
+#include "vigor/edge_tracker/track_quality.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -9,7 +9,7 @@
 
 #include "image_sampling.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 namespace {
 
@@ -113,4 +113,4 @@ QualityReport TrackQuality::assess(const cv::Mat& gray,
   return q;
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -1,6 +1,6 @@
-#include "vigor/tracking/tracker_parameters.hpp"
+#include "vigor/edge_tracker/tracker_parameters.hpp"
 
-namespace vigor::tracking {
+namespace vigor::edge_tracker {
 
 void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
                                 const std::string& prefix) {
@@ -79,4 +79,4 @@ void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
             "after LOST, restart from the last good pose on the next image");
 }
 
-}  // namespace vigor::tracking
+}  // namespace vigor::edge_tracker

@@ -1,9 +1,9 @@
-#include "vigor/servo/pose_servo_law.hpp"
+#include "vigor/pose_servo/pose_servo_law.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace vigor::servo {
+namespace vigor::pose_servo {
 
 PoseError pose_error(const Eigen::Isometry3d& camera_from_object,
                      const Eigen::Isometry3d& target_camera_from_object) {
@@ -45,4 +45,4 @@ ServoCommand compute_command(const Eigen::Isometry3d& camera_from_object,
   return c;
 }
 
-}  // namespace vigor::servo
+}  // namespace vigor::pose_servo

@@ -1,4 +1,4 @@
-#include "vigor/servo/taught_target.hpp"
+#include "vigor/pose_servo/taught_target.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -14,7 +14,7 @@
 
 #include "vigor/geometry/se3.hpp"
 
-namespace vigor::servo {
+namespace vigor::pose_servo {
 
 std::string file_hash(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -141,4 +141,4 @@ std::string dependency_mismatch(const TargetDependencies& saved, const TargetDep
   return "";
 }
 
-}  // namespace vigor::servo
+}  // namespace vigor::pose_servo

@@ -1,4 +1,4 @@
-#include "vigor/servo/teach_window.hpp"
+#include "vigor/pose_servo/teach_window.hpp"
 
 #include <spdlog/fmt/fmt.h>
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace vigor::servo {
+namespace vigor::pose_servo {
 
 TeachWindow::TeachWindow(const TeachWindowConfig& config) : config_(config) {
   if (config.frames < 1) throw std::invalid_argument("teach.window_frames must be >= 1");
@@ -48,4 +48,4 @@ TeachOutcome TeachWindow::teach() const {
   return out;
 }
 
-}  // namespace vigor::servo
+}  // namespace vigor::pose_servo

@@ -1,4 +1,4 @@
-#include "vigor/gateway/controller_client.hpp"
+#include "vigor/robot_gateway/controller_client.hpp"
 
 #include <pthread.h>
 #include <spdlog/spdlog.h>
@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cstring>
 
-#include "vigor/link/connection.hpp"
+#include "vigor/controller_link/connection.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 using std::chrono::milliseconds;
 using Steady = std::chrono::steady_clock;
@@ -70,10 +70,10 @@ void ControllerClient::run() {
   milliseconds backoff = to_ms(params_.backoff_initial_ms);
   const std::string where = params_.controller_host + ":" + std::to_string(params_.controller_port);
   while (!stop_) {
-    link::Connection connection;
+    controller_link::Connection connection;
     try {
-      connection = link::Connection(
-          link::connect_tcp(params_.controller_host, static_cast<uint16_t>(params_.controller_port),
+      connection = controller_link::Connection(
+          controller_link::connect_tcp(params_.controller_host, static_cast<uint16_t>(params_.controller_port),
                             to_ms(params_.connect_timeout_ms)),
           where);
     } catch (const std::exception& e) {
@@ -88,9 +88,9 @@ void ControllerClient::run() {
   }
 }
 
-void ControllerClient::session(link::Connection& connection) {
-  link::Hello hello;
-  hello.role = link::Role::kGateway;
+void ControllerClient::session(controller_link::Connection& connection) {
+  controller_link::Hello hello;
+  hello.role = controller_link::Role::kGateway;
   hello.name = "robot_gateway";
   connection.send(hello);
   bool announced = false;
@@ -98,14 +98,14 @@ void ControllerClient::session(link::Connection& connection) {
   const auto timeout = to_ms(params_.state_timeout_ms);
   while (!stop_ && connection.open()) {
     const auto messages = connection.receive(milliseconds(2));
-    std::optional<link::Message> newest;
+    std::optional<controller_link::Message> newest;
     for (const auto& m : messages) {
-      if (const auto* h = std::get_if<link::Hello>(&m.payload)) {
+      if (const auto* h = std::get_if<controller_link::Hello>(&m.payload)) {
         spdlog::info("robot_gateway: controller '{}' (cycle {} ns, watchdog {} cycles)", h->name,
                      h->cycle_period_ns, h->watchdog_cycles);
         core_.on_connected(h->cycle_period_ns);
         announced = true;
-      } else if (std::holds_alternative<link::State>(m.payload)) {
+      } else if (std::holds_alternative<controller_link::State>(m.payload)) {
         newest = m;
       }
     }
@@ -115,8 +115,8 @@ void ControllerClient::session(link::Connection& connection) {
         announced = true;
       }
       last_state = Steady::now();
-      const link::Command command =
-          core_.on_state(newest->sequence, std::get<link::State>(newest->payload));
+      const controller_link::Command command =
+          core_.on_state(newest->sequence, std::get<controller_link::State>(newest->payload));
       connection.send(command);
       ++answered_;
       std::optional<double> turntable;
@@ -126,7 +126,7 @@ void ControllerClient::session(link::Connection& connection) {
         turntable.swap(turntable_);
         observer = observer_;
       }
-      if (turntable) connection.send(link::TurntableRequest{*turntable});
+      if (turntable) connection.send(controller_link::TurntableRequest{*turntable});
       if (observer) observer(core_.joint_state(), core_.status());
     }
     if (connection.open() && Steady::now() - last_state > timeout) {
@@ -142,4 +142,4 @@ void ControllerClient::session(link::Connection& connection) {
   }
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

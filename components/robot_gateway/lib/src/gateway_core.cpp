@@ -1,4 +1,4 @@
-#include "vigor/gateway/gateway_core.hpp"
+#include "vigor/robot_gateway/gateway_core.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -6,7 +6,7 @@
 
 #include "vigor/kinematics/rx90.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 namespace {
 
@@ -15,10 +15,10 @@ constexpr double kMaxCycle = 0.05;  // s, longest plausible controller cycle
 
 double ms(Nanoseconds d) { return static_cast<double>(d.count()) * 1e-6; }
 
-JointVector to_joints(const link::JointArray& a) { return Eigen::Map<const JointVector>(a.data()); }
+JointVector to_joints(const controller_link::JointArray& a) { return Eigen::Map<const JointVector>(a.data()); }
 
-link::JointArray to_array(const JointVector& v) {
-  link::JointArray a{};
+controller_link::JointArray to_array(const JointVector& v) {
+  controller_link::JointArray a{};
   for (int i = 0; i < kinematics::kJointCount; ++i) a[static_cast<size_t>(i)] = v[i];
   return a;
 }
@@ -202,7 +202,7 @@ GuardedVelocity GatewayCore::guarded(const MotionDemand& demand) const {
   return apply_motion_guards(in, guards_);
 }
 
-link::Command GatewayCore::on_state(uint64_t state_sequence, const link::State& state) {
+controller_link::Command GatewayCore::on_state(uint64_t state_sequence, const controller_link::State& state) {
   std::lock_guard lock(mutex_);
   const Nanoseconds now = clock_.now();
   dt_ = modes_.have_state()
@@ -247,10 +247,10 @@ link::Command GatewayCore::on_state(uint64_t state_sequence, const link::State& 
   joints_.commanded = v;
   active_limits_ = limits;
 
-  link::Command c;
+  controller_link::Command c;
   c.state_sequence = state_sequence;
   c.velocity = to_array(v);
-  if (modes_.rearming() && v.isZero(0)) c.flags |= link::command_flag::kRearm;
+  if (modes_.rearming() && v.isZero(0)) c.flags |= controller_link::command_flag::kRearm;
   return c;
 }
 
@@ -275,4 +275,4 @@ GatewayJointState GatewayCore::joint_state() const {
   return joints_;
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

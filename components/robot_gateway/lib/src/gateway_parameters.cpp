@@ -1,8 +1,8 @@
-#include "vigor/gateway/gateway_parameters.hpp"
+#include "vigor/robot_gateway/gateway_parameters.hpp"
 
 #include "vigor/geometry/se3.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 void GatewayParameters::declare(runtime::Parameters& p) {
   using runtime::Range;
@@ -129,4 +129,4 @@ GatewayParameters default_gateway_parameters() {
   return g;
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

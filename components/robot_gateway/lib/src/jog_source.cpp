@@ -1,10 +1,10 @@
-#include "vigor/gateway/jog_source.hpp"
+#include "vigor/robot_gateway/jog_source.hpp"
 
 #include <chrono>
 
 #include "vigor/kinematics/motion_limits.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 JogSource::JogSource(const GatewayParameters& params, const ScrewMapper& mapper)
     : params_(params), mapper_(mapper) {}
@@ -37,4 +37,4 @@ MotionDemand JogSource::demand(const JointVector& q, Nanoseconds now) const {
   return cartesian_demand(mapper_, q, mapper_.joints_from_base_twist(q, twist_));
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

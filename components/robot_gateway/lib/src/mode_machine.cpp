@@ -1,15 +1,15 @@
-#include "vigor/gateway/mode_machine.hpp"
+#include "vigor/robot_gateway/mode_machine.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 
-#include "vigor/gateway/motion_guards.hpp"
+#include "vigor/robot_gateway/motion_guards.hpp"
 #include "vigor/runtime/robot_mode.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
-using link::ControllerStatus;
+using controller_link::ControllerStatus;
 
 namespace {
 constexpr Nanoseconds kRearmTimeout = std::chrono::seconds(2);
@@ -26,12 +26,12 @@ std::string describe_controller_faults(uint32_t f) {
   auto add = [&](uint32_t bit, const char* name) {
     if (f & bit) s += (s.empty() ? "" : ", ") + std::string(name);
   };
-  add(link::fault::kWatchdog, "watchdog (commands missing or late)");
-  add(link::fault::kClientLost, "client lost");
-  add(link::fault::kProtocolError, "protocol error");
-  add(link::fault::kJointLimit, "joint at its position limit");
-  add(link::fault::kSpeedClamped, "speed clamped");
-  add(link::fault::kAccelClamped, "acceleration clamped");
+  add(controller_link::fault::kWatchdog, "watchdog (commands missing or late)");
+  add(controller_link::fault::kClientLost, "client lost");
+  add(controller_link::fault::kProtocolError, "protocol error");
+  add(controller_link::fault::kJointLimit, "joint at its position limit");
+  add(controller_link::fault::kSpeedClamped, "speed clamped");
+  add(controller_link::fault::kAccelClamped, "acceleration clamped");
   return s.empty() ? "none" : s;
 }
 
@@ -63,7 +63,7 @@ std::string ModeMachine::refusal(Mode motion) const {
   if (rearming_) return "the controller is being re-armed";
   if (controller_status_ != ControllerStatus::kRunning &&
       controller_status_ != ControllerStatus::kWaiting) {
-    return "the controller is " + link::to_string(controller_status_);
+    return "the controller is " + controller_link::to_string(controller_status_);
   }
   switch (motion) {
     case Mode::kArmed:
@@ -207,4 +207,4 @@ Transition ModeMachine::on_controller_state(ControllerStatus status, uint32_t fa
   return {};
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

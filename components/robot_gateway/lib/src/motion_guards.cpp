@@ -1,11 +1,11 @@
-#include "vigor/gateway/motion_guards.hpp"
+#include "vigor/robot_gateway/motion_guards.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "vigor/kinematics/motion_limits.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 namespace {
 
@@ -105,4 +105,4 @@ GuardedVelocity apply_motion_guards(const GuardInputs& in, const MotionGuardConf
   return out;
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

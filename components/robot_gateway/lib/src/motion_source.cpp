@@ -1,8 +1,8 @@
-#include "vigor/gateway/motion_source.hpp"
+#include "vigor/robot_gateway/motion_source.hpp"
 
 #include <algorithm>
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 namespace {
 constexpr double kLookahead = 0.02;  // s, to tell whether a motion nears a singularity
@@ -26,4 +26,4 @@ MotionDemand cartesian_demand(const ScrewMapper& mapper, const JointVector& q,
   return d;
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

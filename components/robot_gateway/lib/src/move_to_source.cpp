@@ -1,6 +1,6 @@
-#include "vigor/gateway/move_to_source.hpp"
+#include "vigor/robot_gateway/move_to_source.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 MoveToSource::MoveToSource(const GatewayParameters& params, const MotionGuardConfig& guards)
     : params_(params), guards_(guards) {}
@@ -42,4 +42,4 @@ MotionDemand MoveToSource::demand(const JointVector& q, uint64_t t_ns) const {
   return d;
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

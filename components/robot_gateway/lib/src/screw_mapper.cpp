@@ -1,11 +1,11 @@
-#include "vigor/gateway/screw_mapper.hpp"
+#include "vigor/robot_gateway/screw_mapper.hpp"
 
 #include <Eigen/SVD>
 #include <limits>
 
 #include "vigor/geometry/se3.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 DlsSolution damped_least_squares(const kinematics::Jacobian& J, const Twist& twist, double epsilon,
                                  double lambda_max) {
@@ -62,4 +62,4 @@ double ScrewMapper::condition(const JointVector& q) const {
   return kinematics::condition_number(arm_.jacobian_flange(q));
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

@@ -1,10 +1,10 @@
-#include "vigor/gateway/screw_source.hpp"
+#include "vigor/robot_gateway/screw_source.hpp"
 
 #include <chrono>
 
-#include "vigor/gateway/motion_guards.hpp"
+#include "vigor/robot_gateway/motion_guards.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 ScrewSource::ScrewSource(const GatewayParameters& params, const ScrewMapper& mapper)
     : params_(params), mapper_(mapper) {}
@@ -61,4 +61,4 @@ MotionDemand ScrewSource::demand(const JointVector& q, Nanoseconds now, double c
   return d;
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

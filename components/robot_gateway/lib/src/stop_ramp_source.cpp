@@ -1,6 +1,6 @@
-#include "vigor/gateway/stop_ramp_source.hpp"
+#include "vigor/robot_gateway/stop_ramp_source.hpp"
 
-namespace vigor::gateway {
+namespace vigor::robot_gateway {
 
 void StopRampSource::start(const JointVector& last_command, uint64_t t_ns) {
   ramp_ = kinematics::StopRamp(last_command, deceleration_);
@@ -14,4 +14,4 @@ MotionDemand StopRampSource::demand(uint64_t t_ns) const {
   return d;
 }
 
-}  // namespace vigor::gateway
+}  // namespace vigor::robot_gateway

@@ -1,4 +1,4 @@
-#include "vigor/sim/cell_view_config.hpp"
+#include "vigor/sim_camera/cell_view_config.hpp"
 
 #include <stdexcept>
 
@@ -8,7 +8,7 @@
 #define VIGOR_DEFAULT_MODEL_FILE "deploy/models/ship_part.obj"
 #endif
 
-namespace vigor::sim {
+namespace vigor::sim_camera {
 
 void CellViewConfig::declare(runtime::Parameters& p) {
   using runtime::Range;
@@ -61,4 +61,4 @@ geometry::CameraIntrinsics CellViewConfig::intrinsics() const {
   return geometry::load_camera_info_yaml(camera_info_file);
 }
 
-}  // namespace vigor::sim
+}  // namespace vigor::sim_camera

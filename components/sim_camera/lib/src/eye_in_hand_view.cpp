@@ -1,11 +1,11 @@
-#include "vigor/sim/eye_in_hand_view.hpp"
+#include "vigor/sim_camera/eye_in_hand_view.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
 #include "vigor/kinematics/rx90.hpp"
 
-namespace vigor::sim {
+namespace vigor::sim_camera {
 
 EyeInHandView::EyeInHandView(kinematics::ArmModel arm, cell::CellModel cell, scene::Model model,
                              geometry::CameraModel camera, const scene::RenderOptions& options)
@@ -73,4 +73,4 @@ std::optional<CellJoints> cell_joints_from(const std::vector<std::string>& names
   return joints;
 }
 
-}  // namespace vigor::sim
+}  // namespace vigor::sim_camera

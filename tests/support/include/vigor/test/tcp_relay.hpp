@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "vigor/link/socket.hpp"
+#include "vigor/controller_link/socket.hpp"
 
 namespace vigor::testing {
 
@@ -19,19 +19,19 @@ class TcpRelay {
  public:
   explicit TcpRelay(uint16_t upstream_port)
       : upstream_port_(upstream_port),
-        listener_(link::listen_tcp("127.0.0.1", 0)),
+        listener_(controller_link::listen_tcp("127.0.0.1", 0)),
         thread_([this] { run(); }) {}
   ~TcpRelay() {
     stop_ = true;
     thread_.join();
   }
-  uint16_t port() const { return link::bound_port(listener_); }
+  uint16_t port() const { return controller_link::bound_port(listener_); }
   void pause() { paused_ = true; }
   void resume() { paused_ = false; }
 
  private:
   struct Pair {
-    link::Socket down, up;
+    controller_link::Socket down, up;
   };
 
   static bool forward(int from, int to) {
@@ -59,11 +59,11 @@ class TcpRelay {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
-      link::Socket down = link::accept_tcp(listener_, std::chrono::milliseconds(0));
+      controller_link::Socket down = controller_link::accept_tcp(listener_, std::chrono::milliseconds(0));
       if (down.valid()) {
         try {
-          link::Socket up =
-              link::connect_tcp("127.0.0.1", upstream_port_, std::chrono::milliseconds(500));
+          controller_link::Socket up =
+              controller_link::connect_tcp("127.0.0.1", upstream_port_, std::chrono::milliseconds(500));
           pairs.push_back({std::move(down), std::move(up)});
         } catch (const std::exception&) {
           // upstream not there: drop the client
@@ -94,7 +94,7 @@ class TcpRelay {
   }
 
   uint16_t upstream_port_;
-  link::Socket listener_;
+  controller_link::Socket listener_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> paused_{false};
   std::thread thread_;

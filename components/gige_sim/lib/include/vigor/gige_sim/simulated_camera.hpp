@@ -1,7 +1,7 @@
 #pragma once
 // A GigE Vision camera on this host, served by Aravis' ArvGvFakeCamera (the real GVCP/GVSP
 // protocol on UDP port 3956 of `address`), whose frames come from a FrameSource: the diagonal
-// ramp test pattern by default, or (vigor-gige-sim --cell) the scene renderer's view of the cell.
+// ramp test pattern by default, or (gige_sim --cell) the scene renderer's view of the cell.
 
 #include <atomic>
 #include <cstddef>
