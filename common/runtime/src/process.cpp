@@ -3,9 +3,11 @@
 #include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -46,6 +48,13 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
     throw std::runtime_error(std::string("pipe: ") + strerror(errno));
   }
 
+  // The highest descriptor the child may have inherited, read before fork (getrlimit is not
+  // async-signal-safe by contract).
+  rlimit files{};
+  const int max_fd = getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur != RLIM_INFINITY
+                         ? static_cast<int>(std::min<rlim_t>(files.rlim_cur, 1 << 20))
+                         : 65536;
+
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error(std::string("fork: ") + strerror(errno));
   if (pid_ == 0) {
@@ -57,6 +66,13 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
     if (out_pipe[1] >= 0) {
       dup2(out_pipe[1], STDOUT_FILENO);
       if (spec.capture_stderr) dup2(out_pipe[1], STDERR_FILENO);
+    }
+    // The child gets stdin, stdout and stderr only. Everything else the parent holds (a launcher's
+    // DDS sockets on 7400/7410/7411, its /dev/shm/fastrtps_*_el port locks, which Fast DDS takes
+    // as proof that the parent's ports are alive, other children's pipes) is closed at exec.
+    // Marked close-on-exec rather than closed, so that exec_error_pipe still reports a failed exec.
+    if (close_range(3, ~0U, CLOSE_RANGE_CLOEXEC) != 0) {
+      for (int fd = 3; fd < max_fd; ++fd) fcntl(fd, F_SETFD, FD_CLOEXEC);
     }
     if (!spec.working_directory.empty() && chdir(spec.working_directory.c_str()) != 0) _exit(127);
     if (spec.realtime_priority > 0) {
