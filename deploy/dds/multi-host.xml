@@ -1,0 +1,40 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- VIGOR-DDS on more than one host (docs/deployment.md, "Two machines"): as one-host.xml, but
+     UDPv4 on every interface of the host (no whitelist), so that processes and tools on other
+     hosts see the topics. Participants on the same host still use data sharing and shared memory.
+     Select it on every host with VIGOR_DDS_PROFILES=deploy/dds/multi-host.xml or the
+     dds-profiles option. -->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>vigor_shm</transport_id>
+      <type>SHM</type>
+      <!-- 4 compact 5 MP frames; the default 512 KiB segment stalls large frames. -->
+      <segment_size>33554432</segment_size>
+      <maxMessageSize>16777216</maxMessageSize>
+    </transport_descriptor>
+    <transport_descriptor>
+      <transport_id>vigor_udp</transport_id>
+      <type>UDPv4</type>
+      <sendBufferSize>4194304</sendBufferSize>
+      <receiveBufferSize>4194304</receiveBufferSize>
+    </transport_descriptor>
+  </transport_descriptors>
+  <participant profile_name="vigor_participant">
+    <rtps>
+      <userTransports>
+        <transport_id>vigor_shm</transport_id>
+        <transport_id>vigor_udp</transport_id>
+      </userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <builtin>
+        <discovery_config>
+          <!-- Announce every second (default 3 s): a participant that starts late, or whose
+               first announcements were missed, is found within about 1 s. -->
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          <leaseDuration><sec>10</sec></leaseDuration>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
+</profiles>
