@@ -6,6 +6,7 @@
 #include <atomic>
 #include <thread>
 
+#include "vigor/runtime/priority_inheriting_mutex.hpp"
 #include "vigor/robot_gateway/controller_client.hpp"
 #include "vigor/robot_gateway/gateway_core.hpp"
 #include "vigor/runtime/component.hpp"
@@ -252,8 +253,8 @@ class RobotGateway {
   runtime::LatestValue<Cycle> cycles_;
   std::atomic<bool> stopping_{false};
   std::thread cycle_publisher_;
-  std::mutex status_mutex_;
-  std::mutex gap_mutex_;
+  vigor::runtime::PriorityInheritingMutex status_mutex_;  // the real-time thread writes it
+  vigor::runtime::PriorityInheritingMutex gap_mutex_;
   int64_t last_screw_rx_ns_ = 0, gap_max_ns_ = 0;
   Mode last_mode_ = Mode::kDisconnected;
   uint64_t joint_seq_ = 0, status_seq_ = 0;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "vigor/runtime/priority_inheriting_mutex.hpp"
 #include "vigor/robot_gateway/gateway_core.hpp"
 #include "vigor/controller_link/connection.hpp"
 
@@ -44,7 +45,7 @@ class ControllerClient {
   const GatewayParameters params_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
-  std::mutex mutex_;
+  runtime::PriorityInheritingMutex mutex_;  // shared with the real-time link thread
   CycleObserver observer_;
   std::optional<double> turntable_;
   std::atomic<uint64_t> connections_{0};

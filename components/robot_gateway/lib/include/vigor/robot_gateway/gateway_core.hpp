@@ -15,6 +15,7 @@
 #include <mutex>
 #include <string>
 
+#include "vigor/runtime/priority_inheriting_mutex.hpp"
 #include "vigor/robot_gateway/clock.hpp"
 #include "vigor/robot_gateway/gateway_parameters.hpp"
 #include "vigor/robot_gateway/jog_source.hpp"
@@ -85,7 +86,7 @@ class GatewayCore {
   const Clock& clock_;
   const ScrewMapper mapper_;
   const MotionGuardConfig guards_;
-  mutable std::mutex mutex_;
+  mutable runtime::PriorityInheritingMutex mutex_;  // shared with the real-time link thread
 
   ModeMachine modes_;
   ScrewSource screw_;
