@@ -10,6 +10,7 @@ name: eye-in-hand-gige
 processes:
   - name: robot_sim
     command: robot_sim
+    restart: on-failure   # each process: a crash costs a restart (the gateway comes up disarmed)
     # SCHED_FIFO for the whole process: robot_sim has no DDS threads to compete with its cycle
     realtime_priority: 50
     pass_name: false     # not a DDS component: no --name, no heartbeat
@@ -18,6 +19,7 @@ processes:
            --set, "link.port=${VIGOR_CONTROLLER_PORT:-30010}"]
   - name: robot_gateway
     command: robot_gateway
+    restart: on-failure
     args: [--set, "controller.port=${VIGOR_CONTROLLER_PORT:-30010}",
            --set, controller.state_timeout_ms=100,
            # the thread answering the controller's 4 ms cycles runs SCHED_FIFO (default: normal)
@@ -26,6 +28,7 @@ processes:
            --set, move.speed_fraction=0.01]
   - name: gige_sim
     command: gige_sim
+    restart: on-failure
     # heartbeat: with --cell it publishes its health (WARNING until the first joint state)
     args: [--cell, -i, 127.0.0.1, -s, VIGOR-EYE, --frame-rate, "25",
            --config, "${LAUNCH_DIR}/config/eye-in-hand-cell.yaml",   # the same world
@@ -33,6 +36,7 @@ processes:
            --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml"]
   - name: camera_gige
     command: camera_gige
+    restart: on-failure
     args: [--set, device=127.0.0.1,
            # the fake camera does not answer packet-size negotiation (loopback: no MTU limit)
            --set, gev.packet_size=8192,
@@ -40,12 +44,14 @@ processes:
            --set, camera_id=eye]
   - name: edge_tracker
     command: edge_tracker
+    restart: on-failure
     args: [--set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
            --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
            # commissioning: roughly where the part is, 5 mm and 2 degrees off the truth
            --set, "initial_pose=[0.00397627, -0.003, 0.36464, 0.0155833, 3.11631, -0.0389583]"]
   - name: pose_servo
     command: pose_servo
+    restart: on-failure
     args: [--set, "target_file=${VIGOR_RUN_DIR}/pose_servo_target.yaml",
            --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
            --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",

@@ -127,6 +127,7 @@ int main(int argc, char** argv) {
                "eye_in_hand_demo"};
   std::vector<double> offset_deg = {5, 4, -5, 6, 7, 9};
   double settle_s = 3;
+  double hold_s = 0;
   double timeout_s = 90, tolerance_mm = 0.5, tolerance_deg = 0.1, min_offset_mm = 50,
          min_offset_deg = 10;
   int domain = -1;
@@ -135,6 +136,11 @@ int main(int argc, char** argv) {
       ->expected(6)->capture_default_str();
   app.add_option("--settle", settle_s, "Seconds of tracking before teaching")->capture_default_str();
   app.add_option("--timeout", timeout_s, "Seconds allowed for the servo to converge")->capture_default_str();
+  app.add_option("--hold", hold_s,
+                 "After converging, stay armed (the servo holding the pose) this many seconds; a "
+                 "stop during the hold fails the run (a soak beside other work)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--tolerance-mm", tolerance_mm, "Final flange position error allowed")->capture_default_str();
   app.add_option("--tolerance-deg", tolerance_deg, "Final flange rotation error allowed")->capture_default_str();
   app.add_option("--min-offset-mm", min_offset_mm, "The start must be at least this far")->capture_default_str();
@@ -210,6 +216,31 @@ int main(int argc, char** argv) {
     });
     converged = converged && !faulted;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    bool held = true;
+    if (converged && hold_s > 0) {
+      spdlog::info("holding the pose armed for {} s", hold_s);
+      const auto hold_until = std::chrono::steady_clock::now() +
+                              std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::duration<double>(hold_s));
+      auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+      while (std::chrono::steady_clock::now() < hold_until) {
+        if (cell.mode() != msg::ROBOT_ARMED) {
+          spdlog::error("the robot left ARMED during the hold: {}", cell.stop_reason());
+          held = false;
+          break;
+        }
+        if (std::chrono::steady_clock::now() >= next_report) {
+          spdlog::info("holding: gateway answers p99 {:.3f} ms, max {:.3f} ms",
+                       cell.stat("robot_gateway.answer_p99_ms"),
+                       cell.stat("robot_gateway.answer_max_ms"));
+          next_report += std::chrono::seconds(60);
+        }
+        if (runtime::StopSignal::wait_for(std::chrono::milliseconds(20))) {
+          held = false;
+          break;
+        }
+      }
+    }
     cell.send(msg::OP_DISARM, "robot_gateway");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     const auto final_error = difference(arm, q_target, *cell.joints());
@@ -217,8 +248,14 @@ int main(int argc, char** argv) {
               << ",\"seconds\":" << seconds << ",\"start_offset_mm\":" << away.translation_mm
               << ",\"start_offset_deg\":" << away.rotation_deg
               << ",\"final_error_mm\":" << final_error.translation_mm
-              << ",\"final_error_deg\":" << final_error.rotation_deg << "}" << std::endl;
-    const bool ok = converged && final_error.translation_mm <= tolerance_mm &&
+              << ",\"final_error_deg\":" << final_error.rotation_deg;
+    if (hold_s > 0) {
+      std::cout << ",\"hold_s\":" << hold_s << ",\"held\":" << (held ? "true" : "false")
+                << ",\"answer_p99_ms\":" << cell.stat("robot_gateway.answer_p99_ms")
+                << ",\"answer_max_ms\":" << cell.stat("robot_gateway.answer_max_ms");
+    }
+    std::cout << "}" << std::endl;
+    const bool ok = converged && held && final_error.translation_mm <= tolerance_mm &&
                     final_error.rotation_deg <= tolerance_deg;
     spdlog::info("{}: after {:.1f} s the flange is {:.3f} mm and {:.4f} deg from the taught pose "
                  "(tolerance {} mm, {} deg)",

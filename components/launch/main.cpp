@@ -80,6 +80,14 @@ int launch_main(int argc, char** argv) {
   app.add_flag("--summary", options.summary,
                "Print the launch's progress, one line per step, instead of the launcher's log "
                "(warnings and errors still shown; the whole log goes to --log-dir)");
+  app.add_option("--max-restarts", options.max_restarts,
+                 "Every process's max_restarts, overriding the file's (a soak, a crash test)")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--takeover-wait", options.takeover_wait_s,
+                 "Seconds to wait for this cell's processes still running on the domain (another "
+                 "launch, or a killed launcher's children stopping) before refusing to start")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 600.0));
   CLI11_PARSE(app, argc, argv);
   vigor::runtime::setup_logging("launch", log_level);
   options.bin_dir = self_dir().string();

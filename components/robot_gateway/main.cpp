@@ -13,6 +13,7 @@
 #include "vigor/runtime/latest_value.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/robot_mode.hpp"
+#include "vigor/runtime/logging.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 
@@ -65,8 +66,14 @@ class RobotGateway {
         command_sub_(
             ctx.participant(), config.command_topic, runtime::QosKind::kEvent,
             [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); }) {
-    // The controller-link thread (real-time) only posts; this thread does the DDS writes.
-    client_.set_cycle_observer([this](const GatewayJointState& j, const GatewayStatus& s) {
+    // The controller-link thread logs a latched stop: never onto a blocked stderr pipe.
+    runtime::log_without_blocking();
+    // The controller-link thread (real-time) only counts and posts; this thread does the DDS
+    // writes. The count is the heartbeat's rx.controller_link (lock-free).
+    auto& link_input = ctx.participant().inputs().input("controller_link");
+    client_.set_cycle_observer([this, &link_input](const GatewayJointState& j,
+                                                   const GatewayStatus& s) {
+      link_input.heard();
       cycles_.post({j, s});
     });
     cycle_publisher_ = std::thread([this] {
@@ -117,6 +124,12 @@ class RobotGateway {
     // after a deadline stop, the start of the deadline as the gateway saw it.
     ctx_.health().set_stat("last_screw_rx_ns", static_cast<double>(last_screw_rx_ns_));
     gap_max_ns_ = 0;
+    // The controller's cycle answered: the figure the controller's watchdog judges (one host).
+    const auto answers = client_.answer_latency().summary();
+    ctx_.health().set_stat("answers", static_cast<double>(answers.count));
+    ctx_.health().set_stat("answer_p50_ms", answers.p50_ms);
+    ctx_.health().set_stat("answer_p99_ms", answers.p99_ms);
+    ctx_.health().set_stat("answer_max_ms", answers.max_ms);
   }
 
   void on_command(const msg::OperatorCommand& m) {

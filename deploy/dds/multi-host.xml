@@ -3,18 +3,13 @@
      UDPv4 also on the cell network's interface, so that processes and tools on other hosts see
      the topics. The interfaces are named, never left open: without a list Fast DDS joins the
      discovery multicast group on every interface of the host. As shipped it names loopback only
-     (it then behaves as one-host.xml); add this host's address on the cell network below. Participants on the same host still use data sharing and shared memory.
+     (it then behaves as one-host.xml); add this host's address on the cell network below. Participants on the same host still use
+     data sharing for camera frames; like one-host.xml there is no shared-memory transport (a
+     restarted process could stay deaf to a peer's port, see one-host.xml).
      Select it on every host with VIGOR_DDS_PROFILES=deploy/dds/multi-host.xml or the
      dds-profiles option. -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
-    <transport_descriptor>
-      <transport_id>vigor_shm</transport_id>
-      <type>SHM</type>
-      <!-- 4 compact 5 MP frames; the default 512 KiB segment stalls large frames. -->
-      <segment_size>33554432</segment_size>
-      <maxMessageSize>16777216</maxMessageSize>
-    </transport_descriptor>
     <transport_descriptor>
       <transport_id>vigor_udp</transport_id>
       <type>UDPv4</type>
@@ -29,7 +24,6 @@
   <participant profile_name="vigor_participant">
     <rtps>
       <userTransports>
-        <transport_id>vigor_shm</transport_id>
         <transport_id>vigor_udp</transport_id>
       </userTransports>
       <useBuiltinTransports>false</useBuiltinTransports>

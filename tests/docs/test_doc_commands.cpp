@@ -83,6 +83,13 @@ const std::map<std::string, std::string> kHelpInstead = {
     {"build/bin/vigor_experiment tracker_vs_visp --json",
      "needs the optional ViSP build (VIGOR_WITH_VISP=1); 2 min 17 s on a loaded machine"},
     {"build/bin/vigor_bench_record --json", "two cases of 60 s each: over 2 minutes"},
+    {"build/bin/vigor_experiment crash_recovery --json",
+     "500 kills 3-6 s apart and 20 launcher restarts: about 45 minutes (its short form is "
+     "tests/experiments/test_crash_recovery)"},
+    {"build/bin/vigor_experiment control_jitter --json", "two cases of 60 s each: over 2 minutes"},
+    {"VIGOR_RUN_DIR=build/run/soak build/bin/vigor launch deploy/cell-eye-in-hand.yaml "
+     "deploy/soak-eye-in-hand.yaml",
+     "holds the armed cell for 10 minutes"},
     // components/camera_gige/README.md
     {"vigor_camera_probe --list", "searches the network for GigE Vision cameras"},
     {"vigor_camera_probe -d 192.168.10.20 --features -n 0", "needs a camera at that address"},

@@ -4,6 +4,9 @@ add_library(vigor_experiment_scenes STATIC scenes.cpp)
 target_compile_options(vigor_experiment_scenes PRIVATE ${VIGOR_WARNINGS})
 target_include_directories(vigor_experiment_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vigor_experiment_scenes PUBLIC vigor_geometry Eigen3::Eigen)
+# source_path() without $VIGOR_SOURCE_DIR: the tree this was built from.
+target_compile_definitions(vigor_experiment_scenes PRIVATE
+  VIGOR_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ViSP's tracker for tracker_vs_visp, when installed (defines vigor_visp_tracker either way).
 add_subdirectory(visp)
@@ -44,6 +47,8 @@ add_dependencies(vigor_test_experiment_smoke vigor_experiment)
 target_link_libraries(vigor_experiment PRIVATE vigor_runtime vigor_runtime_process vigor_msg_convert
   vigor_controller_link vigor_test_support)
 add_dependencies(vigor_experiment robot_sim robot_gateway pose_servo)
+# crash_recovery launches the whole eye-in-hand cell with `vigor launch`.
+add_dependencies(vigor_experiment vigor sim_camera edge_tracker)
 
 # eye_in_hand_repeatability and eye_in_hand_turntable (exp_eye_in_hand.cpp).
 target_link_libraries(vigor_experiment PRIVATE vigor_cell_loop)
@@ -51,3 +56,10 @@ vigor_add_gtest(vigor_test_pose_statistics SOURCES test_pose_statistics.cpp
   DEPS vigor_cell_loop LABELS unit)
 vigor_add_gtest(vigor_test_cell_loop SOURCES test_cell_loop.cpp DEPS vigor_cell_loop
   LABELS integration TIMEOUT 120)
+
+# crash_recovery's short form: the launched cell, components and launcher SIGKILLed (issue 12).
+vigor_add_gtest(vigor_test_crash_recovery
+  SOURCES test_crash_recovery.cpp
+  DEPS vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
+  LABELS integration safety TIMEOUT 600)
+add_dependencies(vigor_test_crash_recovery vigor_experiment)

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <regex>
 
+#include "experiment_environment.hpp"
 #include "experiment_registry.hpp"
 #include "vigor/msg_convert/convert.hpp"
 #include "vigor/test/robot_cell.hpp"
@@ -29,20 +30,6 @@ constexpr double kDeadlineMs = 100.0;        // the gateway's default command de
 constexpr int kWatchdogCycles = 5;           // robot_sim's default
 constexpr double kGatewayStopDecel = 6.0;    // rad/s^2, slowest of limits.stop_deceleration
 constexpr double kWatchdogStopDecel = 10.0;  // rad/s^2, slowest of watchdog.stop_deceleration
-
-// Ctest sets these for tests; run by hand, the programs sit next to this one.
-void default_environment() {
-  if (!std::getenv("VIGOR_BIN_DIR")) {
-    char self[4096] = {};
-    const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
-    std::string path(self, n > 0 ? static_cast<size_t>(n) : 0);
-    ::setenv("VIGOR_BIN_DIR", path.substr(0, path.find_last_of('/')).c_str(), 1);
-  }
-  // A domain of its own, so that no other cell on this host can answer.
-  if (!std::getenv("VIGOR_DOMAIN_ID")) {
-    ::setenv("VIGOR_DOMAIN_ID", std::to_string(100 + ::getpid() % 100).c_str(), 1);
-  }
-}
 
 msg::TrackedPose tracked(double x, uint64_t seq) {
   Eigen::Isometry3d e = Eigen::Isometry3d::Identity();
@@ -119,7 +106,7 @@ json summarise(const std::string& cause, const std::vector<Event>& events,
 }
 
 json stop_latency(const ExperimentOptions& options) {
-  default_environment();
+  default_process_environment();
   const int runs = options.runs > 0 ? options.runs : 10;
   const int realtime_priority = static_cast<int>(options.parameter("realtime_priority"));
   test::RobotCell cell(

@@ -31,7 +31,7 @@ Eigen::Isometry3d path_at(double u, const TrajectorySpec& spec) {
 
 std::string source_path(const std::string& relative) {
   const char* dir = std::getenv("VIGOR_SOURCE_DIR");
-  return std::string(dir ? dir : "/work/main") + "/" + relative;
+  return std::string(dir ? dir : VIGOR_DEFAULT_SOURCE_DIR) + "/" + relative;
 }
 
 Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,

@@ -8,7 +8,8 @@
 
 namespace vigor::experiments {
 
-// deploy/models/ship_part.obj under $VIGOR_SOURCE_DIR (or /work/main).
+// A file of the source tree (deploy/models/ship_part.obj): under $VIGOR_SOURCE_DIR, else under
+// the tree this program was built from.
 std::string source_path(const std::string& relative);
 
 // camera_from_object for a camera at `eye` looking at `target` (object frame, z up); `roll_rad`

@@ -1,12 +1,16 @@
 // `vigor launch` as a user runs it: real processes, real heartbeats over DDS.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <regex>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include "vigor/runtime/process.hpp"
 #include "vigor/test/test_env.hpp"
@@ -200,3 +204,67 @@ TEST(Launcher, ShowRefusesAProcessNotInTheLaunch) {
   EXPECT_TRUE(run.saw("--show: no process 'nobody' in the launch")) << run.all();
 }
 
+
+// The exit status of an orphan this test adopted (PR_SET_CHILD_SUBREAPER), once it has ended.
+std::optional<ExitStatus> reap_within(int pid, std::chrono::seconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      ExitStatus s;
+      s.exited = WIFEXITED(status);
+      s.code = s.exited ? WEXITSTATUS(status) : 0;
+      s.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+      return s;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return std::nullopt;
+}
+
+TEST(Launcher, KilledLauncherStopsItsChildrenCleanlyAndANewOneTakesOver) {
+  // The children of the killed launcher become this test's, so their exit codes can be read.
+  ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  const std::string file = "processes:\n" + component("left") + component("right");
+  LaunchRun first(file);
+  ASSERT_TRUE(eventually([&] { return first.saw("all processes ready"); }, std::chrono::seconds(30)))
+      << first.all();
+  const auto pids = first.child_pids();
+  ASSERT_EQ(pids.size(), 2u);
+  first.process->send_signal(SIGKILL);
+  ASSERT_TRUE(first.process->wait_for(std::chrono::seconds(5)).has_value());
+  LaunchRun second(file);  // at once, while the first one's children are still stopping
+  for (int pid : pids) {
+    const auto status = reap_within(pid, std::chrono::seconds(15));
+    ASSERT_TRUE(status.has_value()) << "pid " << pid << " still runs without its launcher";
+    EXPECT_TRUE(status->success()) << "pid " << pid << ": " << status->describe();
+  }
+  ASSERT_TRUE(eventually([&] { return second.saw("all processes ready"); }, std::chrono::seconds(40)))
+      << second.all();
+  second.process->send_signal(SIGTERM);
+  const auto status = second.process->wait_for(std::chrono::seconds(20));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(status->success()) << status->describe() << "\n" << second.all();
+}
+
+TEST(Launcher, RefusesToStartBesideAProcessOfItsCellThatStillRuns) {
+  // Started by hand, outside any launcher: nothing will stop it for the new launch.
+  ChildProcess stray(ProcessSpec{{vigor::test::bin("vigor_test_component"), "--name", "busy",
+                                  "--domain", std::to_string(vigor::test::domain_id())},
+                                 {},
+                                 [](const std::string&) {},
+                                 {}});
+  LaunchRun probe("processes:\n" + component("other"));  // waits until `busy` beats
+  ASSERT_TRUE(eventually([&] { return probe.saw("all processes ready"); }, std::chrono::seconds(30)))
+      << probe.all();
+  probe.process->send_signal(SIGTERM);
+  probe.process->wait_for(std::chrono::seconds(20));
+  LaunchRun run("processes:\n" + component("busy"), {"--takeover-wait", "1"});
+  const auto status = run.process->wait_for(std::chrono::seconds(20));
+  ASSERT_TRUE(status.has_value()) << run.all();
+  EXPECT_EQ(status->exited ? status->code : -1, 1) << run.all();
+  EXPECT_TRUE(run.saw("'busy' (pid " + std::to_string(stray.pid()) + ")")) << run.all();
+  EXPECT_TRUE(run.saw("Another launch runs this cell")) << run.all();
+  EXPECT_FALSE(run.saw("started 'busy'")) << "two of one process must never run\n" << run.all();
+  stray.stop();
+}

@@ -29,3 +29,9 @@ vigor_add_gtest(vigor_test_gateway_link
   LABELS integration safety
   TIMEOUT 120
   RUN_SERIAL)
+# Its own binary: it replaces the global operator new to count the real-time thread's allocations.
+vigor_add_gtest(vigor_test_realtime_allocations
+  SOURCES test_realtime_allocations.cpp
+  DEPS vigor_robot_gateway vigor_robot_sim vigor_runtime Threads::Threads
+  LABELS integration safety
+  TIMEOUT 60)

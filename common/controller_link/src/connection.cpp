@@ -40,14 +40,14 @@ bool Connection::flush() {
 uint64_t Connection::send(const Payload& payload) {
   if (!socket_.valid()) return 0;
   Message m{sequence_ + 1, payload};
-  const std::vector<uint8_t> frame = encode(m);  // throws on a non-finite value: never sent
+  encode_into(m, out_);  // throws on a non-finite value: nothing queued, never sent
   sequence_ = m.sequence;
-  out_.insert(out_.end(), frame.begin(), frame.end());
   return flush() ? m.sequence : 0;
 }
 
-std::vector<Message> Connection::receive(std::chrono::milliseconds timeout) {
-  std::vector<Message> messages;
+const std::vector<Message>& Connection::receive(std::chrono::milliseconds timeout) {
+  std::vector<Message>& messages = received_;
+  messages.clear();
   if (!socket_.valid()) return messages;
   flush();
   pollfd p{socket_.fd(), POLLIN, 0};

@@ -133,10 +133,12 @@ Payload read_payload(MessageType type, const uint8_t* data, size_t size) {
 
 namespace {
 
-void require_finite(const JointArray& values, const std::string& what) {
+// `what` is a literal: a std::string parameter would allocate on every frame validated (the
+// gateway's real-time thread validates each Command it sends).
+void require_finite(const JointArray& values, const char* what) {
   for (size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      throw ProtocolError(what + "[" + std::to_string(i) + "] is not finite");
+      throw ProtocolError(std::string(what) + "[" + std::to_string(i) + "] is not finite");
     }
   }
 }
@@ -219,11 +221,11 @@ uint32_t crc32(const uint8_t* data, size_t size) {
   return static_cast<uint32_t>(::crc32(::crc32(0L, Z_NULL, 0), data, static_cast<uInt>(size)));
 }
 
-std::vector<uint8_t> encode(const Message& message) {
+void encode_into(const Message& message, std::vector<uint8_t>& out) {
   validate(message.payload);
   const MessageType type = type_of(message.payload);
-  std::vector<uint8_t> out;
-  out.reserve(kHeaderSize + wire::payload_size(type) + kCrcSize);
+  const size_t start = out.size();
+  out.reserve(start + kHeaderSize + wire::payload_size(type) + kCrcSize);
   wire::Writer w(out);
   w.u32(kMagic);
   w.u16(kVersion);
@@ -231,7 +233,12 @@ std::vector<uint8_t> encode(const Message& message) {
   w.u32(static_cast<uint32_t>(wire::payload_size(type)));
   w.u64(message.sequence);
   wire::write_payload(message.payload, w);
-  w.u32(crc32(out.data(), out.size()));
+  w.u32(crc32(out.data() + start, out.size() - start));
+}
+
+std::vector<uint8_t> encode(const Message& message) {
+  std::vector<uint8_t> out;
+  encode_into(message, out);
   return out;
 }
 

@@ -57,8 +57,10 @@ void validate(const ArmDescription& arm) {
   check(std::isfinite(arm.flange_offset), "flange offset is not finite");
 }
 
-KDL::JntArray to_kdl(const JointVector& q) {
-  KDL::JntArray out(kJointCount);
+// The solvers take a KDL::JntArray, a heap-allocated vector: one per thread, reused, so that the
+// gateway's real-time thread does not allocate for every cycle's kinematics.
+const KDL::JntArray& to_kdl(const JointVector& q) {
+  thread_local KDL::JntArray out(kJointCount);
   out.data = q;
   return out;
 }

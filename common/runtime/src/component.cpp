@@ -99,11 +99,14 @@ int run_component(int argc, char** argv, const std::string& default_name,
     }
   } catch (const ConfigError& e) {
     spdlog::error("configuration: {}", e.what());
+    spdlog::shutdown();  // lines a non-blocking logger still holds are written
     return 2;
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());
+    spdlog::shutdown();
     return 1;
   }
+  spdlog::shutdown();
   return 0;
 }
 

@@ -7,7 +7,8 @@
 namespace vigor::runtime {
 
 HealthReporter::HealthReporter(Participant& participant, std::string component_name)
-    : publisher_(participant, "health", QosKind::kLatched),
+    : participant_(participant),
+      publisher_(participant, "health", QosKind::kLatched),
       name_(std::move(component_name)),
       start_ns_(monotonic_ns()) {
   health_.name(name_);
@@ -26,6 +27,10 @@ void HealthReporter::set(vigor::msg::Severity severity, const std::string& messa
 
 void HealthReporter::set_stat(const std::string& key, double value) {
   std::lock_guard lock(mutex_);
+  set_stat_locked(key, value);
+}
+
+void HealthReporter::set_stat_locked(const std::string& key, double value) {
   auto& stats = health_.stats();
   for (auto& kv : stats) {
     if (kv.key() == key) {
@@ -51,6 +56,10 @@ vigor::msg::Severity HealthReporter::severity() const {
 }
 
 void HealthReporter::publish_locked() {
+  for (const auto& input : participant_.inputs().entries()) {
+    set_stat_locked("rx." + input.name, static_cast<double>(input.count));
+    set_stat_locked("rx_first." + input.name, static_cast<double>(input.first_ns) * 1e-9);
+  }
   health_.header().stamp_ns(now_ns());
   health_.header().seq(++seq_);
   health_.uptime_s(static_cast<double>(monotonic_ns() - start_ns_) * 1e-9);

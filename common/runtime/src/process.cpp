@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sched.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -55,6 +56,7 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
                          ? static_cast<int>(std::min<rlim_t>(files.rlim_cur, 1 << 20))
                          : 65536;
 
+  const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error(std::string("fork: ") + strerror(errno));
   if (pid_ == 0) {
@@ -63,6 +65,16 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
     sigemptyset(&none);
     pthread_sigmask(SIG_SETMASK, &none, nullptr);
     setpgid(0, 0);  // own process group: a terminal's Ctrl-C goes to the launcher only
+    if (spec.stop_with_parent) {
+      // SIGTERM when the parent dies (a component stops as it does on Ctrl-C), and writes to
+      // the dead parent's pipe fail with EPIPE instead of killing the child halfway through its
+      // shutdown. A parent that died before prctl: stop now, the signal would never come.
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(128 + SIGTERM);
+      struct sigaction ignore {};
+      ignore.sa_handler = SIG_IGN;
+      sigaction(SIGPIPE, &ignore, nullptr);
+    }
     if (out_pipe[1] >= 0) {
       dup2(out_pipe[1], STDOUT_FILENO);
       if (spec.capture_stderr) dup2(out_pipe[1], STDERR_FILENO);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -14,9 +15,11 @@
 #include <thread>
 
 #include "vigor/runtime/logging.hpp"
+#include "vigor/runtime/orphaned_segments.hpp"
 #include "vigor/runtime/process.hpp"
 #include "vigor/runtime/stop_signal.hpp"
 #include "vigor/runtime/subscriber.hpp"
+#include "vigor/runtime/time.hpp"
 
 namespace vigor::launch {
 
@@ -61,6 +64,7 @@ class Launch {
         [this](const msg::Health& h, const runtime::SampleMeta&) {
           std::lock_guard lock(mutex_);
           alive_.insert(h.name().to_string());
+          beats_[h.name().to_string()] = {h.pid(), h.header().stamp_ns()};
         });
   }
 
@@ -70,6 +74,8 @@ class Launch {
     step("launch '" + file_.name + "': " + std::to_string(file_.processes.size()) +
          " processes on DDS domain " + std::to_string(domain_) +
          (options_.log_dir.empty() ? "" : ", a log per process in " + options_.log_dir));
+    if (!take_over()) return 1;
+    clean_orphaned_segments("before the start");
     running_.reserve(file_.processes.size());
     for (const auto& entry : file_.processes) {
       if (StopSignal::requested()) return stop_all("stop requested while starting", 0);
@@ -100,6 +106,59 @@ class Launch {
   }
 
  private:
+  // A cell on this domain whose components still beat is another launch's (or one whose launcher
+  // was killed: its children stop on their own, stop_with_parent). Waits for them to end, up to
+  // takeover_wait_s, or says which ones still run and refuses: two robot gateways would drive
+  // one arm.
+  bool take_over() {
+    using Clock = std::chrono::steady_clock;
+    const auto listen_until = Clock::now() + std::chrono::milliseconds(1500);
+    const auto give_up = listen_until + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(options_.takeover_wait_s));
+    bool waited = false;
+    for (;;) {
+      const std::vector<std::string> others = still_beating();
+      if (others.empty() && Clock::now() >= listen_until) {
+        if (waited) step("the previous launch's processes have ended: taking over");
+        return true;
+      }
+      if (!others.empty() && !waited) {
+        waited = true;
+        spdlog::warn("processes of this cell already run on DDS domain {}: {}; waiting up to {} s "
+                     "for them to end",
+                     domain_, join(others), options_.takeover_wait_s);
+      }
+      if (!others.empty() && Clock::now() >= give_up) {
+        spdlog::error("not starting: processes of this cell still run on DDS domain {} after {} s: "
+                      "{}. Another launch runs this cell: stop it (its launcher, or these pids), "
+                      "or give this launch another --domain",
+                      domain_, options_.takeover_wait_s, join(others));
+        step("not started: another launch of this cell runs on DDS domain " +
+             std::to_string(domain_));
+        return false;
+      }
+      if (StopSignal::wait_for(std::chrono::milliseconds(100))) return false;
+    }
+  }
+  // The file's processes heard with a heartbeat stamped in the last 3 s (a latched sample of a
+  // process killed a while ago is older: its participant lingers in discovery, it does not beat).
+  std::vector<std::string> still_beating() {
+    const int64_t now = runtime::now_ns();
+    std::lock_guard lock(mutex_);
+    std::vector<std::string> out;
+    for (const auto& e : file_.processes) {
+      const auto it = beats_.find(e.name);
+      if (it == beats_.end() || now - it->second.stamp_ns > 3'000'000'000LL) continue;
+      out.push_back("'" + e.name + "' (pid " + std::to_string(it->second.pid) + ")");
+    }
+    return out;
+  }
+  static std::string join(const std::vector<std::string>& items) {
+    std::string out;
+    for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+    return out;
+  }
+
   bool start(Running& r) {
     const auto& e = *r.entry;
     runtime::ProcessSpec spec;
@@ -111,6 +170,7 @@ class Launch {
     }
     spec.env = file_.env;
     spec.realtime_priority = e.realtime_priority;
+    spec.stop_with_parent = true;  // started from this (the main) thread only
     for (const auto& [k, v] : e.env) spec.env[k] = v;
     spec.env["VIGOR_DOMAIN_ID"] = std::to_string(domain_);
     if (!options_.dds_profiles.empty()) spec.env["VIGOR_DDS_PROFILES"] = options_.dds_profiles;
@@ -185,11 +245,13 @@ class Launch {
     }
     const bool restart = (e.restart == RestartPolicy::kAlways ||
                           (e.restart == RestartPolicy::kOnFailure && !status.success())) &&
-                         r.restarts < e.max_restarts;
+                         r.restarts < max_restarts(e);
+    // A process killed by a signal leaves its data-sharing segments (30 MB per camera writer).
+    if (!status.exited) clean_orphaned_segments("after '" + e.name + "' was killed");
     if (restart) {
       ++r.restarts;
       spdlog::warn("'{}' ended ({}); restart {} of {}", e.name, status.describe(), r.restarts,
-                   e.max_restarts);
+                   max_restarts(e));
       if (start(r) && wait_ready(r)) return std::nullopt;
       if (auto s = r.child ? r.child->poll() : std::nullopt) return on_exit(r, *s);
       if (e.required) {
@@ -230,6 +292,18 @@ class Launch {
     return code;
   }
 
+  void clean_orphaned_segments(const std::string& when) {
+    const auto removed = runtime::remove_orphaned_segments();
+    if (removed.files > 0) {
+      spdlog::info("removed {} data-sharing segments no process uses ({:.1f} MB) {}", removed.files,
+                   static_cast<double>(removed.bytes) / 1e6, when);
+    }
+  }
+
+  int max_restarts(const ProcessEntry& e) const {
+    return options_.max_restarts >= 0 ? options_.max_restarts : e.max_restarts;
+  }
+
   // One line of the launch's progress, when a summary was asked for.
   void step(const std::string& text) {
     if (progress_) progress_->info("{}", text);
@@ -250,6 +324,11 @@ class Launch {
   std::unique_ptr<runtime::Subscriber<msg::Health>> health_;
   std::mutex mutex_;
   std::set<std::string> alive_;
+  struct Beat {
+    uint32_t pid = 0;
+    int64_t stamp_ns = 0;
+  };
+  std::map<std::string, Beat> beats_;  // the latest heartbeat of each name
   std::vector<Running> running_;
 };
 

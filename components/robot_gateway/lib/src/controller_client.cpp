@@ -1,9 +1,13 @@
 #include "vigor/robot_gateway/controller_client.hpp"
 
 #include <pthread.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 
 #include "vigor/controller_link/connection.hpp"
@@ -30,6 +34,28 @@ void raise_to_realtime(int priority) {
   } else {
     spdlog::info("robot_gateway: controller link thread runs SCHED_FIFO {}", priority);
   }
+}
+
+// A page fault on the real-time thread waits on the kernel (or the disk): the pages the process
+// has, and those it maps later, stay in RAM once touched (MCL_ONFAULT: an 8 MiB thread stack that
+// is never used is not made resident). Without CAP_IPC_LOCK and under a finite RLIMIT_MEMLOCK,
+// MCL_FUTURE would make allocations fail at the limit: then only what is mapped now is locked.
+void lock_memory() {
+  rlimit limit{};
+  const bool may_lock_all = ::geteuid() == 0 || (::getrlimit(RLIMIT_MEMLOCK, &limit) == 0 &&
+                                                 limit.rlim_cur == RLIM_INFINITY);
+  const int flags = MCL_CURRENT | MCL_ONFAULT | (may_lock_all ? MCL_FUTURE : 0);
+  if (::mlockall(flags) != 0) {
+    spdlog::warn("robot_gateway: memory not locked (mlockall: {}): the controller link thread may "
+                 "wait on page faults",
+                 std::strerror(errno));
+  }
+}
+
+// Touches the stack the thread will use, so that its first deep call does not fault.
+void prefault_stack() {
+  volatile char stack[256 * 1024];
+  for (size_t i = 0; i < sizeof stack; i += 4096) stack[i] = 0;
 }
 }  // namespace
 
@@ -66,6 +92,11 @@ bool ControllerClient::sleep_unless_stopped(Nanoseconds d) {
 }
 
 void ControllerClient::run() {
+  pthread_setname_np(pthread_self(), "controller_link");  // 15 characters at most
+  if (params_.realtime_priority > 0) {
+    lock_memory();
+    prefault_stack();
+  }
   raise_to_realtime(params_.realtime_priority);
   milliseconds backoff = to_ms(params_.backoff_initial_ms);
   const std::string where = params_.controller_host + ":" + std::to_string(params_.controller_port);
@@ -97,7 +128,7 @@ void ControllerClient::session(controller_link::Connection& connection) {
   auto last_state = Steady::now();
   const auto timeout = to_ms(params_.state_timeout_ms);
   while (!stop_ && connection.open()) {
-    const auto messages = connection.receive(milliseconds(2));
+    const auto& messages = connection.receive(milliseconds(2));
     std::optional<controller_link::Message> newest;
     for (const auto& m : messages) {
       if (const auto* h = std::get_if<controller_link::Hello>(&m.payload)) {
@@ -119,6 +150,11 @@ void ControllerClient::session(controller_link::Connection& connection) {
           core_.on_state(newest->sequence, std::get<controller_link::State>(newest->payload));
       connection.send(command);
       ++answered_;
+      const auto& state = std::get<controller_link::State>(newest->payload);
+      answer_latency_.record(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(Steady::now().time_since_epoch())
+              .count() -
+          static_cast<int64_t>(state.cycle_time_ns));
       std::optional<double> turntable;
       CycleObserver observer;
       {

@@ -97,8 +97,8 @@ void ControllerServer::run(const std::atomic<bool>& stop) {
   }
   if (client_.open()) client_.close("shutting down");
   if (csv_) csv_->flush();
-  spdlog::info("{}: stopped after {} cycles ({} overruns, {} late commands)", params_.name,
-               cycle_index_ + 1, overruns_, late_commands_);
+  spdlog::info("{}: stopped after {} cycles ({} overruns, {} late commands, {} missed cycles)",
+               params_.name, cycle_index_ + 1, overruns_, late_commands_, missed_cycles_);
 }
 
 void ControllerServer::accept_client() {
@@ -171,7 +171,10 @@ CycleInput ControllerServer::read_client(uint64_t now_ns) {
 
 void ControllerServer::cycle(uint64_t now_ns, double dt) {
   if (!client_.open()) accept_client();
+  // Whether the previous State (sent last cycle) was answered in time: what the watchdog counts.
+  const bool expecting = client_.open() && last_state_sequence_ != 0;
   const CycleInput in = read_client(now_ns);
+  if (expecting && !in.command_on_time) ++missed_cycles_;
   const ControllerStatus before = sim_.status();
   sim_.step(dt, in);
   turntable_.step(dt);
@@ -212,6 +215,7 @@ void ControllerServer::log_cycle(uint64_t now_ns) {
     snapshot_.turntable_angle = turntable_.angle();
     snapshot_.client_connected = client_.open();
     snapshot_.late_commands = late_commands_;
+    snapshot_.missed_cycles = missed_cycles_;
     snapshot_.commands_on_time = on_time_commands_;
     snapshot_.cycles_run = ++cycles_run_;
     snapshot_.overruns = overruns_;

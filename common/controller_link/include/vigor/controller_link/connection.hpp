@@ -29,8 +29,10 @@ class Connection {
   // peer stopped reading, and the connection is closed.
   uint64_t send(const Payload& payload);
 
-  // Whatever whole messages have arrived, waiting up to `timeout` for the first bytes.
-  std::vector<Message> receive(std::chrono::milliseconds timeout);
+  // Whatever whole messages have arrived, waiting up to `timeout` for the first bytes. The
+  // list is this connection's and is valid until the next call (it keeps its capacity, so a
+  // steady stream is received without allocating).
+  const std::vector<Message>& receive(std::chrono::milliseconds timeout);
 
   uint64_t last_sent_sequence() const { return sequence_; }
   size_t backlog() const { return out_.size(); }
@@ -43,6 +45,7 @@ class Connection {
   std::string error_;
   FrameDecoder decoder_;
   std::vector<uint8_t> out_;
+  std::vector<Message> received_;
   uint64_t sequence_ = 0;
 };
 

@@ -109,6 +109,9 @@ std::string to_string(ControllerStatus status);
 // The whole frame. Throws ProtocolError if a value is not representable (a non-finite number,
 // a name too long or not printable): a bad command never leaves the sender.
 std::vector<uint8_t> encode(const Message& message);
+// The same frame appended to `out` (nothing is appended if it throws): with a buffer that keeps
+// its capacity, sending allocates nothing (the gateway's real-time thread).
+void encode_into(const Message& message, std::vector<uint8_t>& out);
 
 // Payload validation shared by the decoder; throws ProtocolError naming the field.
 void validate(const Payload& payload);

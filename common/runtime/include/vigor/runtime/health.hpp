@@ -9,7 +9,9 @@ namespace vigor::runtime {
 
 // The heartbeat of a component on topic "health" (transient local: the launcher and late
 // joiners see every component's last state). Publishes on every change of severity and when
-// beat() is called (once a second by the component runtime).
+// beat() is called (once a second by the component runtime). Every heartbeat also carries what
+// the participant's inputs have heard (InputLog): `rx.NAME` samples, `rx_first.NAME` the wall
+// clock of the first one in seconds since the epoch (0: none yet).
 class HealthReporter {
  public:
   HealthReporter(Participant& participant, std::string component_name);
@@ -22,7 +24,9 @@ class HealthReporter {
 
  private:
   void publish_locked();
+  void set_stat_locked(const std::string& key, double value);
 
+  Participant& participant_;
   Publisher<vigor::msg::Health> publisher_;
   std::string name_;
   int64_t start_ns_;

@@ -2,11 +2,16 @@
 // A slot holding the newest value, handed from a thread that must not block to a thread that may:
 // the gateway's real-time controller-link thread posts each cycle's joint state here and a normal
 // thread publishes it over DDS (a DDS write can wait on a slow or dead reader). Values the
-// consumer has not taken yet are overwritten: only the newest one matters.
+// consumer has not taken yet are overwritten: only the newest one matters. The lock is
+// priority-inheriting: a consumer of normal priority preempted while it holds it is raised to the
+// poster's priority until it lets go, so the real-time poster waits for a copy, never for a
+// scheduler that prefers other work.
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
+
+#include "vigor/runtime/priority_inheriting_mutex.hpp"
 
 namespace vigor::runtime {
 
@@ -46,8 +51,8 @@ class LatestValue {
   }
 
  private:
-  mutable std::mutex mutex_;
-  std::condition_variable ready_;
+  mutable PriorityInheritingMutex mutex_;
+  std::condition_variable_any ready_;
   std::optional<T> value_;
   bool closed_ = false;
   uint64_t posted_ = 0, taken_ = 0;

@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "vigor/runtime/input_log.hpp"
+
 namespace vigor::runtime {
 
 class DdsError : public std::runtime_error {
@@ -43,8 +45,11 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   int domain_id() const { return domain_id_; }
   const std::string& name() const { return name_; }
+  // What this process's readers (and its sockets, where a component counts them) have heard.
+  InputLog& inputs() { return inputs_; }
 
  private:
+  InputLog inputs_;
   std::string name_;
   int domain_id_ = 0;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;

@@ -29,6 +29,12 @@ struct ProcessSpec {
   // With on_line set, false leaves the child's stderr on ours: on_line then sees stdout only,
   // as for a program whose stdout is data (JSON results) and whose stderr is its log.
   bool capture_stderr = true;
+  // The child gets SIGTERM when the thread that started it ends (the launcher killed: its
+  // components stop as on Ctrl-C rather than run unsupervised), and ignores SIGPIPE, so that
+  // it is not killed halfway through that stop by a write to the dead parent's pipe. Start
+  // such children from a thread that lives as long as they should (Linux's PR_SET_PDEATHSIG
+  // follows the thread, not the process).
+  bool stop_with_parent = false;
 };
 
 struct ExitStatus {

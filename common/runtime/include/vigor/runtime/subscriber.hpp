@@ -35,7 +35,10 @@ class Subscriber : private eprosima::fastdds::dds::DataReaderListener {
 
   Subscriber(Participant& participant, const std::string& topic_name, QosKind kind,
              Handler handler, std::chrono::milliseconds deadline = {})
-      : participant_(participant), topic_name_(topic_name), handler_(std::move(handler)) {
+      : participant_(participant),
+        topic_name_(topic_name),
+        handler_(std::move(handler)),
+        input_(participant.inputs().input(topic_name)) {
     using Support = typename TypeSupportOf<Msg>::type;
     auto* topic = participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new Support()));
     if constexpr (!kLoaned) sample_ = std::make_unique<Msg>();
@@ -81,6 +84,7 @@ class Subscriber : private eprosima::fastdds::dds::DataReaderListener {
              ++i) {
           if (!infos[i].valid_data) continue;
           ++received_;
+          input_.heard();
           SampleMeta meta = meta_of(infos[i]);
           meta.still_valid = [&, i] { return reader->is_sample_valid(&data[i], &infos[i]); };
           handler_(data[i], meta);
@@ -93,6 +97,7 @@ class Subscriber : private eprosima::fastdds::dds::DataReaderListener {
       while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         ++received_;
+        input_.heard();
         handler_(*sample_, meta_of(info));
       }
     }
@@ -110,6 +115,7 @@ class Subscriber : private eprosima::fastdds::dds::DataReaderListener {
   Participant& participant_;
   std::string topic_name_;
   Handler handler_;
+  InputLog::Input& input_;
   std::unique_ptr<Msg> sample_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::atomic<int> matched_{0};

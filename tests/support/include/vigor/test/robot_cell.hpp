@@ -269,6 +269,14 @@ class RobotCell {
     return read_cycle_log(cycle_log_path());
   }
 
+  // Stops robot_sim alone (SIGTERM) while the gateway still answers, so that its last line
+  // ("stopped after N cycles (... missed cycles)") counts only the cycles missed while both ran.
+  std::string stop_controller() {
+    const auto status = sim_->process().stop();
+    if (!status.success()) throw std::runtime_error("robot_sim: " + status.describe());
+    return sim_->text();
+  }
+
   std::string logs() const {
     return (sim_ ? sim_->text() : "") + (gateway_ ? gateway_->text() : "") +
            (servo_ ? servo_->text() : "");

@@ -18,9 +18,15 @@ struct LaunchOptions {
   // The launch's progress as one line per step (each process ready, the end) on stderr. The
   // launcher's own log then shows only warnings and errors there (all of it in log_dir).
   bool summary = false;
+  // >= 0: every process's max_restarts (a soak or a crash-recovery experiment); -1: the file's.
+  int max_restarts = -1;
+  // Processes of this file that already beat on the domain (another launch, or the children of
+  // a launcher that was killed, stopping) are waited for this long before the launch refuses.
+  double takeover_wait_s = 10;
 };
 
-// Starts the processes in file order, each after the previous one is ready; prints every
+// Listens 1.5 s for processes of this file already running on the domain (waits for them to end,
+// see takeover_wait_s), then starts the processes in file order, each after the previous one is ready; prints every
 // output line (of the shown processes) with the process name as prefix; restarts by policy;
 // stops everything (reverse order, SIGTERM then SIGKILL) on SIGINT/SIGTERM, when a required
 // process dies, or when the process that completes the launch ends. Returns the launch's exit

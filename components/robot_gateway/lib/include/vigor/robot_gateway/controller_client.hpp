@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "vigor/runtime/priority_inheriting_mutex.hpp"
+#include "vigor/robot_gateway/answer_latency.hpp"
 #include "vigor/robot_gateway/gateway_core.hpp"
 #include "vigor/controller_link/connection.hpp"
 
@@ -35,6 +36,8 @@ class ControllerClient {
 
   uint64_t connections() const { return connections_.load(); }
   uint64_t states_answered() const { return answered_.load(); }
+  // State (cycle start, the controller's clock) to Command sent: see AnswerLatency.
+  const AnswerLatency& answer_latency() const { return answer_latency_; }
 
  private:
   void run();
@@ -50,6 +53,7 @@ class ControllerClient {
   std::optional<double> turntable_;
   std::atomic<uint64_t> connections_{0};
   std::atomic<uint64_t> answered_{0};
+  AnswerLatency answer_latency_;
 };
 
 }  // namespace vigor::robot_gateway

@@ -32,6 +32,7 @@ struct ControllerSnapshot {
   uint64_t cycles_run = 0;        // cycles executed (cycle_index also counts skipped slots)
   uint64_t commands_on_time = 0;  // Commands that echoed the latest State in time
   uint64_t late_commands = 0;     // commands that echoed an older State
+  uint64_t missed_cycles = 0;     // cycles with a client whose previous State went unanswered
   uint64_t overruns = 0;          // wake-ups more than one period late (their lost slots are
                                   // skipped: cycle_index counts slots, not cycles run)
 };
@@ -73,6 +74,7 @@ class ControllerServer {
   uint64_t cycle_index_ = 0;
   uint64_t late_commands_ = 0;
   uint64_t on_time_commands_ = 0;
+  uint64_t missed_cycles_ = 0;
   uint64_t cycles_run_ = 0;
   uint64_t overruns_ = 0;
   std::unique_ptr<std::ofstream> csv_;
