@@ -29,8 +29,8 @@ using nlohmann::json;
 // Normal-priority work that competes for the cores, the caches and the disk.
 class Load {
  public:
-  Load() {
-    for (int i = 0; i < 2; ++i) {
+  Load(int memory_threads, bool disk) {
+    for (int i = 0; i < memory_threads; ++i) {
       threads_.emplace_back([this] {
         std::vector<uint64_t> buffer(256u << 20 >> 3, 1);
         uint64_t sum = 0;
@@ -40,6 +40,7 @@ class Load {
         sink_ += sum;
       });
     }
+    if (!disk) return;
     threads_.emplace_back([this] {
       const auto path = std::filesystem::temp_directory_path() /
                         ("vigor-jitter-load-" + std::to_string(::getpid()));
@@ -68,12 +69,13 @@ class Load {
   std::vector<std::thread> threads_;
 };
 
-json run_case(const std::string& name, double duration_s, int realtime_priority) {
+json run_case(const std::string& name, double duration_s, int realtime_priority,
+             int memory_threads, bool disk) {
   test::RobotCell cell({{}, {"controller.state_timeout_ms=100"}, "", false, realtime_priority});
   cell.arm();
   test::Repeating servo(40ms, [&] { cell.publish_screw({0, 0, 0, 0, 0, 0}); });
   std::unique_ptr<Load> load;
-  if (name == "loaded") load = std::make_unique<Load>();
+  if (name == "loaded") load = std::make_unique<Load>(memory_threads, disk);
   spdlog::info("control_jitter {}: {} s", name, duration_s);
   std::this_thread::sleep_for(std::chrono::duration<double>(duration_s));
   load.reset();
@@ -115,9 +117,13 @@ json control_jitter(const ExperimentOptions& options) {
   default_process_environment();
   const double duration_s = options.parameter("duration_s");
   const int priority = static_cast<int>(options.parameter("realtime_priority"));
+  const int memory_threads = static_cast<int>(options.parameter("memory_threads"));
+  const bool disk = options.parameter("disk") != 0;
+  const bool idle = options.parameter("idle") != 0;
   json lines = json::array();
   for (const std::string name : {"idle", "loaded"}) {
-    json line = run_case(name, duration_s, priority);
+    if (name == "idle" && !idle) continue;
+    json line = run_case(name, duration_s, priority, memory_threads, disk);
     line["parameters"] = options.parameters_json();
     lines.push_back(line);
   }
@@ -130,6 +136,9 @@ const Registration registration{
      "load (processes)",
      control_jitter,
      {{"duration_s", {60, "seconds each case runs"}},
+      {"memory_threads", {2, "loaded: threads streaming through 256 MiB each"}},
+      {"disk", {1, "loaded: 1: a thread writing and fsyncing 16 MiB files, 0: none"}},
+      {"idle", {1, "1: run the idle case first, 0: only the loaded one"}},
       {"realtime_priority",
        {50,
         "SCHED_FIFO priority of robot_sim and the gateway's controller link thread (0: "
