@@ -177,7 +177,7 @@ class EdgeTrackerComponent {
         image.convertTo(gray_, CV_8U, 1.0 / 256);
         image = gray_;
       }
-      r = tracker_.track(image);
+      r = tracker_.track(image, stamp_ns);  // the pose predicted at the image's time
     } catch (const std::invalid_argument& e) {
       r.status = TrackStatus::kLost;
       r.reason = std::string("bad image: ") + e.what();

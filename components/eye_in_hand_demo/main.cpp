@@ -230,9 +230,12 @@ int main(int argc, char** argv) {
           break;
         }
         if (std::chrono::steady_clock::now() >= next_report) {
-          spdlog::info("holding: gateway answers p99 {:.3f} ms, max {:.3f} ms",
+          spdlog::info("holding: gateway answers p99 {:.3f} ms, max {:.3f} ms; {} States "
+                       "skipped; link loop gap max {:.3f} ms",
                        cell.stat("robot_gateway.answer_p99_ms"),
-                       cell.stat("robot_gateway.answer_max_ms"));
+                       cell.stat("robot_gateway.answer_max_ms"),
+                       cell.stat("robot_gateway.states_skipped"),
+                       cell.stat("robot_gateway.link_loop_gap_max_ms"));
           next_report += std::chrono::seconds(60);
         }
         if (runtime::StopSignal::wait_for(std::chrono::milliseconds(20))) {
@@ -250,9 +253,13 @@ int main(int argc, char** argv) {
               << ",\"final_error_mm\":" << final_error.translation_mm
               << ",\"final_error_deg\":" << final_error.rotation_deg;
     if (hold_s > 0) {
+      // The gateway's heartbeat after the stop carries the stall that caused it.
+      if (!held) std::this_thread::sleep_for(std::chrono::milliseconds(1200));
       std::cout << ",\"hold_s\":" << hold_s << ",\"held\":" << (held ? "true" : "false")
                 << ",\"answer_p99_ms\":" << cell.stat("robot_gateway.answer_p99_ms")
-                << ",\"answer_max_ms\":" << cell.stat("robot_gateway.answer_max_ms");
+                << ",\"answer_max_ms\":" << cell.stat("robot_gateway.answer_max_ms")
+                << ",\"states_skipped\":" << cell.stat("robot_gateway.states_skipped")
+                << ",\"link_loop_gap_max_ms\":" << cell.stat("robot_gateway.link_loop_gap_max_ms");
     }
     std::cout << "}" << std::endl;
     const bool ok = converged && held && final_error.translation_mm <= tolerance_mm &&

@@ -130,6 +130,9 @@ class RobotGateway {
     ctx_.health().set_stat("answer_p50_ms", answers.p50_ms);
     ctx_.health().set_stat("answer_p99_ms", answers.p99_ms);
     ctx_.health().set_stat("answer_max_ms", answers.max_ms);
+    ctx_.health().set_stat("states_skipped", static_cast<double>(client_.states_skipped()));
+    ctx_.health().set_stat("link_loop_gap_max_ms",
+                           static_cast<double>(client_.loop_gap_max_ns()) * 1e-6);
   }
 
   void on_command(const msg::OperatorCommand& m) {

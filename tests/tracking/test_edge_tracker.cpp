@@ -335,3 +335,67 @@ TEST(TrackQuality, NamesEachReason) {
 
 }  // namespace
 }  // namespace vigor::edge_tracker
+
+namespace vigor::edge_tracker {
+namespace {
+
+// The box moving sideways in the image at 5.3 px a frame (25 Hz), as under the servo's speed
+// limit, and a stream that skips three frames (a GigE stall seen in the simulated cell): the
+// image then moves 21 px between two frames, beyond the search's 12 px.
+struct SkippedFrames {
+  static Eigen::Isometry3d truth(int frame) {
+    return Eigen::Translation3d(0.003 * frame, 0, 0) * kTruth;  // 3 mm a frame at 0.45 m
+  }
+  static int64_t stamp_ns(int frame) { return 1'000'000'000LL + frame * 40'000'000LL; }
+  // Tracks frames 0-7, then frame 11; the result of frame 11.
+  static TrackResult run(bool predict) {
+    const CameraModel camera{CameraIntrinsics{}};
+    auto visibility = std::make_shared<BoxVisibility>();
+    EdgeTrackerConfig config;
+    config.predict_motion = predict;
+    EdgeTracker tracker(visibility, camera, config);
+    tracker.initialise(truth(0));
+    for (int frame = 0; frame < 8; ++frame) {
+      const TrackResult r =
+          tracker.track(visibility->box.render(camera, truth(frame)), stamp_ns(frame));
+      EXPECT_NE(r.status, TrackStatus::kLost) << "frame " << frame << ": " << r.reason;
+    }
+    EXPECT_EQ(tracker.status(), TrackStatus::kTracking);
+    return tracker.track(visibility->box.render(camera, truth(11)), stamp_ns(11));
+  }
+};
+
+TEST(EdgeTrackerMotion, ThreeSkippedFramesAtSpeedAreBridgedByThePredictedPose) {
+  const TrackResult predicted = SkippedFrames::run(true);
+  EXPECT_EQ(predicted.status, TrackStatus::kTracking) << predicted.reason;
+  const double error_mm =
+      1e3 * (predicted.camera_from_object.translation() - SkippedFrames::truth(11).translation())
+                .norm();
+  EXPECT_LT(error_mm, 0.2);
+  // The same frames without the prediction: the check that this test can fail.
+  const TrackResult unpredicted = SkippedFrames::run(false);
+  const double unpredicted_mm =
+      1e3 *
+      (unpredicted.camera_from_object.translation() - SkippedFrames::truth(11).translation())
+          .norm();
+  EXPECT_TRUE(unpredicted.status == TrackStatus::kLost || unpredicted_mm > 1.0)
+      << "without prediction frame 11 tracked to " << unpredicted_mm << " mm";
+}
+
+TEST(EdgeTrackerMotion, PredictorExtrapolatesAtConstantVelocityAndNotPastItsLimit) {
+  MotionPredictor predictor(5);
+  const Eigen::Isometry3d a = kTruth;
+  const Eigen::Isometry3d b = Eigen::Translation3d(0.002, 0, 0) * kTruth;
+  EXPECT_TRUE(predictor.predict(b, 80).isApprox(b)) << "no velocity before two frames";
+  predictor.observe(a, 0);
+  predictor.observe(b, 40);
+  const Eigen::Isometry3d at_120 = predictor.predict(b, 120);  // two frames ahead
+  EXPECT_NEAR(at_120.translation().x() - b.translation().x(), 0.004, 1e-9);
+  EXPECT_TRUE(predictor.predict(b, 40).isApprox(b)) << "not ahead: unchanged";
+  EXPECT_TRUE(predictor.predict(b, 40 + 6 * 40).isApprox(b)) << "6 frames > 5: unchanged";
+  predictor.reset();
+  EXPECT_TRUE(predictor.predict(b, 120).isApprox(b));
+}
+
+}  // namespace
+}  // namespace vigor::edge_tracker

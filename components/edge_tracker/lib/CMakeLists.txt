@@ -15,6 +15,7 @@ vigor_add_library(vigor_edge_tracker
     src/track_quality.cpp
     src/initialiser.cpp
     src/bsp_visibility.cpp
+    src/motion_predictor.cpp
     src/edge_tracker.cpp
     src/tracker_parameters.cpp
   PUBLIC_DEPS vigor_geometry vigor_scene vigor_runtime_parameters Eigen3::Eigen ${OpenCV_LIBS}

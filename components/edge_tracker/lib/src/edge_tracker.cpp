@@ -97,6 +97,7 @@ void EdgeTracker::restart(const Eigen::Isometry3d& pose) {
   pose_ = pose;
   status_ = TrackStatus::kInitialising;
   good_frames_ = 0;
+  predictor_.reset();
   polarity_.clear();  // lighting may have changed: learn it again
 }
 
@@ -132,6 +133,7 @@ void EdgeTracker::measure(const cv::Mat& gray, const Eigen::Isometry3d& pose,
 TrackResult EdgeTracker::lost(std::string reason) {
   if (status_ != TrackStatus::kLost) spdlog::warn("edge tracker LOST: {}", reason);
   status_ = TrackStatus::kLost;
+  predictor_.reset();
   if (last_good_) pose_ = *last_good_;
   TrackResult result;
   result.status = TrackStatus::kLost;
@@ -152,7 +154,7 @@ void EdgeTracker::learn_polarity(const std::vector<Measurement>& measurements,
   for (const auto& [edge, pn] : counts) polarity_.observe(edge, pn.first, pn.second);
 }
 
-TrackResult EdgeTracker::track(const cv::Mat& gray) {
+TrackResult EdgeTracker::track(const cv::Mat& gray, std::optional<int64_t> stamp_ns) {
   if (const auto problem = image_problem(gray)) return lost(*problem);
   if (!last_good_) return lost("not initialised: give a pose or correspondences first");
   if (status_ == TrackStatus::kLost) {
@@ -160,6 +162,9 @@ TrackResult EdgeTracker::track(const cv::Mat& gray) {
     restart(*last_good_);
   }
 
+  if (stamp_ns && config_.predict_motion && status_ == TrackStatus::kTracking) {
+    pose_ = predictor_.predict(pose_, *stamp_ns);
+  }
   const Eigen::Isometry3d frame_start = pose_;
   geometry::CameraModel camera = camera_;
   // Intrinsics only from a pose already confirmed: from a start several millimetres off, the
@@ -201,6 +206,7 @@ TrackResult EdgeTracker::track(const cv::Mat& gray) {
   }
   if (status_ == TrackStatus::kTracking) {
     last_good_ = pose_;
+    if (stamp_ns) predictor_.observe(pose_, *stamp_ns);
     // Only trusted frames teach the intrinsics (a pose still converging would bias them).
     if (estimate_intrinsics) {
       intrinsics_filter_.update(solution.intrinsics, solution.intrinsics_information);

@@ -77,6 +77,14 @@ void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
             "good frames before INITIALISING becomes TRACKING", {1.0, 1000.0});
   p.declare(key("recover_from_last_good"), c.recover_from_last_good, d.recover_from_last_good,
             "after LOST, restart from the last good pose on the next image");
+  p.declare(key("motion.predict"), c.predict_motion, d.predict_motion,
+            "start each image's search from the pose extrapolated at its time stamp (constant "
+            "velocity of the last two tracked images): a camera that skips frames moves the image "
+            "beyond the search range");
+  p.declare(key("motion.max_frames_ahead"), c.prediction_max_frames_ahead,
+            d.prediction_max_frames_ahead,
+            "extrapolate at most this many inter-frame motions ahead (a longer gap: no prediction)",
+            {0.0, 100.0});
 }
 
 }  // namespace vigor::edge_tracker

@@ -127,16 +127,29 @@ void ControllerClient::session(controller_link::Connection& connection) {
   bool announced = false;
   auto last_state = Steady::now();
   const auto timeout = to_ms(params_.state_timeout_ms);
+  auto last_wake = Steady::now();
   while (!stop_ && connection.open()) {
     const auto& messages = connection.receive(milliseconds(2));
+    // How long since the loop last came round (poll waits 2 ms at most): a long gap means this
+    // thread did not run, as opposed to States that did not arrive.
+    const auto woke = Steady::now();
+    const int64_t gap_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(woke - last_wake).count();
+    last_wake = woke;
+    int64_t seen = loop_gap_max_ns_.load(std::memory_order_relaxed);
+    while (gap_ns > seen && !loop_gap_max_ns_.compare_exchange_weak(seen, gap_ns)) {
+    }
     std::optional<controller_link::Message> newest;
+    uint64_t oldest_cycle_ns = 0;
+    int states = 0;
     for (const auto& m : messages) {
       if (const auto* h = std::get_if<controller_link::Hello>(&m.payload)) {
         spdlog::info("robot_gateway: controller '{}' (cycle {} ns, watchdog {} cycles)", h->name,
                      h->cycle_period_ns, h->watchdog_cycles);
         core_.on_connected(h->cycle_period_ns);
         announced = true;
-      } else if (std::holds_alternative<controller_link::State>(m.payload)) {
+      } else if (const auto* st = std::get_if<controller_link::State>(&m.payload)) {
+        if (states++ == 0) oldest_cycle_ns = st->cycle_time_ns;
         newest = m;
       }
     }
@@ -150,11 +163,13 @@ void ControllerClient::session(controller_link::Connection& connection) {
           core_.on_state(newest->sequence, std::get<controller_link::State>(newest->payload));
       connection.send(command);
       ++answered_;
-      const auto& state = std::get<controller_link::State>(newest->payload);
+      // From the oldest State of the burst: the ones before the newest are never answered, and
+      // the controller's watchdog counts them.
       answer_latency_.record(
           std::chrono::duration_cast<std::chrono::nanoseconds>(Steady::now().time_since_epoch())
               .count() -
-          static_cast<int64_t>(state.cycle_time_ns));
+          static_cast<int64_t>(oldest_cycle_ns));
+      if (states > 1) states_skipped_.fetch_add(static_cast<uint64_t>(states - 1));
       std::optional<double> turntable;
       CycleObserver observer;
       {

@@ -25,6 +25,7 @@
 #include <vigor/edge_tracker/initialiser.hpp>
 #include <vigor/edge_tracker/intrinsics_filter.hpp>
 #include <vigor/edge_tracker/model_segment.hpp>
+#include <vigor/edge_tracker/motion_predictor.hpp>
 #include <vigor/edge_tracker/node_sampler.hpp>
 #include <vigor/edge_tracker/polarity_memory.hpp>
 #include <vigor/edge_tracker/pose_solver.hpp>
@@ -52,6 +53,10 @@ struct EdgeTrackerConfig {
   bool visibility_once_per_frame = true;
   int frames_to_confirm = 3;  // consecutive good frames before INITIALISING becomes TRACKING
   bool recover_from_last_good = true;
+  // With the images' time stamps (track(gray, stamp)): each search starts from the pose
+  // extrapolated at the image's time (MotionPredictor), at most this many frames ahead.
+  bool predict_motion = true;
+  double prediction_max_frames_ahead = 5;
   // With solver.estimate_intrinsics: the estimate is carried over the frames (IntrinsicsFilter),
   // around the calibration with std solver.intrinsics_prior_px, the images' information fading
   // over this many frames.
@@ -89,7 +94,9 @@ class EdgeTracker {
   // Restart from the last good pose; false if there is none.
   bool reinitialise_from_last_good();
 
-  TrackResult track(const cv::Mat& gray);
+  // `stamp_ns`: when the image was taken (its header stamp); with it the search starts from the
+  // pose predicted at that time (config.predict_motion), without it from the last pose.
+  TrackResult track(const cv::Mat& gray, std::optional<int64_t> stamp_ns = std::nullopt);
 
   TrackStatus status() const { return status_; }
   bool initialised() const { return last_good_.has_value(); }
@@ -127,6 +134,7 @@ class EdgeTracker {
   TrackQuality quality_;
   PolarityMemory polarity_;
   IntrinsicsFilter intrinsics_filter_;
+  MotionPredictor predictor_;
 
   TrackStatus status_ = TrackStatus::kLost;
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();

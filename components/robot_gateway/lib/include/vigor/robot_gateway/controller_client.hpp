@@ -38,6 +38,10 @@ class ControllerClient {
   uint64_t states_answered() const { return answered_.load(); }
   // State (cycle start, the controller's clock) to Command sent: see AnswerLatency.
   const AnswerLatency& answer_latency() const { return answer_latency_; }
+  // States left unanswered because a newer one had arrived with them (a burst after a stall).
+  uint64_t states_skipped() const { return states_skipped_.load(); }
+  // The longest time the link loop took to come round since the start, ns (poll waits 2 ms).
+  int64_t loop_gap_max_ns() const { return loop_gap_max_ns_.load(); }
 
  private:
   void run();
@@ -54,6 +58,8 @@ class ControllerClient {
   std::atomic<uint64_t> connections_{0};
   std::atomic<uint64_t> answered_{0};
   AnswerLatency answer_latency_;
+  std::atomic<uint64_t> states_skipped_{0};
+  std::atomic<int64_t> loop_gap_max_ns_{0};
 };
 
 }  // namespace vigor::robot_gateway
