@@ -81,7 +81,8 @@ void CellLoop::expose(int64_t t_ns) {
   const cv::Mat image = view_.render(arm_sim_.position(), turntable_.angle());
   edge_tracker::TrackResult result;  // without an initial pose the component answers INITIALISING
   result.status = edge_tracker::TrackStatus::kInitialising;
-  if (tracker_.initialised()) result = tracker_.track(image);
+  // The exposure time, as the component passes its image's stamp: the same motion prediction.
+  if (tracker_.initialised()) result = tracker_.track(image, t_ns);
   pending_frames_.push_back({t_ns + frame_to_servo_ns_, std::move(result)});
 }
 

@@ -32,6 +32,6 @@ vigor_add_gtest(vigor_test_gateway_link
 # Its own binary: it replaces the global operator new to count the real-time thread's allocations.
 vigor_add_gtest(vigor_test_realtime_allocations
   SOURCES test_realtime_allocations.cpp
-  DEPS vigor_robot_gateway vigor_robot_sim vigor_runtime Threads::Threads
+  DEPS vigor_robot_gateway vigor_robot_sim vigor_runtime vigor_test_support Threads::Threads
   LABELS integration safety
   TIMEOUT 60)

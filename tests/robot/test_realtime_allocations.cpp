@@ -12,7 +12,9 @@
 #include <cstring>
 #include <new>
 
+#include "gateway_fixture.hpp"
 #include "sim_fixture.hpp"
+#include "vigor/test/test_env.hpp"
 #include "vigor/robot_gateway/controller_client.hpp"
 #include "vigor/runtime/latest_value.hpp"
 
@@ -47,25 +49,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-GatewayParameters gateway_parameters(uint16_t port) {
-  GatewayParameters g;
-  runtime::Parameters p("robot_gateway_test");
-  g.declare(p);
-  p.set_override("controller.port=" + std::to_string(port));
-  g.validate();
-  return g;
-}
-
-template <typename Pred>
-bool wait_until(Pred pred, std::chrono::milliseconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(2ms);
-  }
-  return pred();
-}
-
 uint64_t allocations_over(std::chrono::milliseconds window) {
   g_link_allocations = 0;
   g_counting = true;
@@ -77,7 +60,8 @@ uint64_t allocations_over(std::chrono::milliseconds window) {
 TEST(RealtimeThread, AnswersCyclesWithoutAllocatingDisarmedAndArmed) {
   robot_sim::testing::SimThread sim(robot_sim::testing::quiet_parameters());
   SteadyClock clock;
-  GatewayCore core(gateway_parameters(sim.port()), clock);
+  const std::string port = "controller.port=" + std::to_string(sim.port());
+  GatewayCore core(testing::parameters_with({port.c_str()}), clock);
   ControllerClient client(core, core.parameters());
   // As components/robot_gateway/main.cpp: the thread posts each cycle, another one takes.
   runtime::LatestValue<std::pair<GatewayJointState, GatewayStatus>> cycles;
@@ -89,7 +73,7 @@ TEST(RealtimeThread, AnswersCyclesWithoutAllocatingDisarmedAndArmed) {
     while (!stop) cycles.take(50ms);
   });
   client.start();
-  ASSERT_TRUE(wait_until([&] { return core.status().mode == Mode::kDisarmed; }, 3000ms));
+  ASSERT_TRUE(test::eventually([&] { return core.status().mode == Mode::kDisarmed; }, 3000ms));
   std::this_thread::sleep_for(500ms);  // warm-up: buffers grow to their working size
   const uint64_t answered_before = client.states_answered();
   const uint64_t disarmed = allocations_over(1000ms);

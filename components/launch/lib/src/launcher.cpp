@@ -93,6 +93,7 @@ class Launch {
         continue;
       }
       if (!wait_ready(r)) {
+        if (StopSignal::requested()) return stop_all("stop requested while starting", 0);
         if (auto s = r.child->poll()) {
           if (auto code = on_exit(r, *s)) return *code;
           continue;
@@ -246,7 +247,7 @@ class Launch {
     const bool restart = (e.restart == RestartPolicy::kAlways ||
                           (e.restart == RestartPolicy::kOnFailure && !status.success())) &&
                          r.restarts < max_restarts(e);
-    // A process killed by a signal leaves its data-sharing segments (30 MB per camera writer).
+    // A process killed by a signal leaves its data-sharing segments (a 30 MB file per camera writer).
     if (!status.exited) clean_orphaned_segments("after '" + e.name + "' was killed");
     if (restart) {
       ++r.restarts;

@@ -1,7 +1,8 @@
 #pragma once
 // Fast DDS data-sharing segments (/dev/shm/fast_datasharing_*) outlive a writer that was
-// SIGKILLed: every ImageFrame writer owns a pool of about 30 MB, so a camera that crashed a
-// hundred times would hold 3 GB of RAM in /dev/shm. The launcher removes them after a child died
+// SIGKILLed: every ImageFrame writer owns a pool, a 30 MB file of which the frames it wrote are
+// resident (about 0.8 MB at 640x480, all of it at 5 MP), so a camera that crashes again and
+// again fills /dev/shm, which is RAM. The launcher removes them after a child died
 // by a signal and when it starts.
 #include <cstdint>
 #include <string>
