@@ -59,7 +59,6 @@ const std::set<std::string> kRunAsWritten = {
     "VIGOR_RUN_DIR=build/run/demo-1 build/bin/vigor launch deploy/cell-eye-in-hand.yaml "
     "deploy/demo-eye-in-hand.yaml",
     "build/bin/vigor_experiment stop_latency --json",
-    "build/bin/vigor_bench_camera --json",
     "mkdir -p build/run/gige-1",
     "VIGOR_RUN_DIR=build/run/gige-1 build/bin/vigor launch deploy/cell-eye-in-hand-gige.yaml "
     "deploy/demo-eye-in-hand.yaml",
@@ -83,6 +82,9 @@ const std::map<std::string, std::string> kHelpInstead = {
     {"build/bin/vigor_experiment tracker_vs_visp --json",
      "needs the optional ViSP build (VIGOR_WITH_VISP=1); 2 min 17 s on a loaded machine"},
     {"build/bin/vigor_bench_record --json", "two cases of 60 s each: over 2 minutes"},
+    {"build/bin/vigor_bench_camera --json",
+     "a benchmark: it exits 1 when a rate it tries is not sustained, which depends on the "
+     "machine's load (2048x2048 at 20 Hz once failed beside the other tests)"},
     {"build/bin/vigor_experiment crash_recovery --json",
      "500 kills 3-6 s apart and 20 launcher restarts: about 45 minutes (its short form is "
      "tests/experiments/test_crash_recovery)"},
