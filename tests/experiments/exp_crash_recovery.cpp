@@ -32,6 +32,7 @@
 #include "vigor/runtime/process.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
+#include "vigor/test/test_env.hpp"
 #include "vigor_msgs/Health.h"
 #include "vigor_msgs/JointState.h"
 
@@ -89,16 +90,17 @@ class LaunchedCell {
     prctl(PR_SET_CHILD_SUBREAPER, 1);
     start_launcher();
   }
-  ~LaunchedCell() {
-    if (!launcher_) return;
+  ~LaunchedCell() { stop(); }
+  // Stops the launch (SIGTERM); whether the launcher said every process stopped cleanly.
+  bool stop() {
+    if (!launcher_) return true;
     const auto status = launcher_->stop(30s);
-    stopped_cleanly_ = status.success();
-    if (!stopped_cleanly_) {
+    launcher_.reset();
+    if (!status.success()) {
       spdlog::warn("the last launch ended {} (logs kept in {}/logs)", status.describe(), run_dir_);
     }
+    return status.success();
   }
-  // Whether the last launcher, stopped with SIGTERM, said every process stopped cleanly.
-  static inline bool stopped_cleanly_ = false;
 
   void start_launcher() {
     runtime::ProcessSpec spec;
@@ -202,15 +204,6 @@ double datasharing_mb() {
   return static_cast<double>(bytes) / 1e6;
 }
 
-template <class Pred>
-bool wait_until(Clock::time_point until, Pred pred) {
-  while (Clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
-}
-
 struct Tally {
   int cycles = 0, recovered = 0;
   std::vector<double> recovery_s, since_kill_s;
@@ -235,16 +228,17 @@ void kill_and_watch(LaunchedCell& cell, const Component& c, Tally& tally) {
   const int64_t kill_ns = runtime::now_ns();
   ::kill(before->pid, SIGKILL);
   ++tally.cycles;
-  const auto give_up = Clock::now() + kGiveUp;
   std::optional<Started> after;
   std::optional<int64_t> heard_ns;
-  wait_until(give_up, [&] {
-    after = cell.started(c.name);
-    if (!after || after->pid == before->pid) return false;
-    heard_ns = c.inputs.empty() ? cell.controller_restart_after(after->wall_ns)
-                                : cell.inputs_heard_ns(after->pid, c.inputs);
-    return heard_ns.has_value();
-  });
+  test::eventually(
+      [&] {
+        after = cell.started(c.name);
+        if (!after || after->pid == before->pid) return false;
+        heard_ns = c.inputs.empty() ? cell.controller_restart_after(after->wall_ns)
+                                    : cell.inputs_heard_ns(after->pid, c.inputs);
+        return heard_ns.has_value();
+      },
+      kGiveUp);
   const double give_up_s = std::chrono::duration<double>(kGiveUp).count();
   const double recovery = heard_ns ? (*heard_ns - after->wall_ns) * 1e-9 : give_up_s;
   const double since_kill = heard_ns ? (*heard_ns - kill_ns) * 1e-9 : give_up_s;
@@ -298,12 +292,14 @@ void kill_launcher_and_watch(LaunchedCell& cell, Tally& tally, int& stopped_clea
   if (clean) ++stopped_cleanly;
   const auto pose_servo = kComponents.back();
   std::optional<int64_t> heard_ns;
-  wait_until(Clock::now() + 60s, [&] {
-    const auto s = cell.started(pose_servo.name);
-    if (!s || s->wall_ns < kill_ns) return false;
-    heard_ns = cell.inputs_heard_ns(s->pid, pose_servo.inputs);
-    return heard_ns.has_value();
-  });
+  test::eventually(
+      [&] {
+        const auto s = cell.started(pose_servo.name);
+        if (!s || s->wall_ns < kill_ns) return false;
+        heard_ns = cell.inputs_heard_ns(s->pid, pose_servo.inputs);
+        return heard_ns.has_value();
+      },
+      60s);
   const double recovery = heard_ns ? (*heard_ns - kill_ns) * 1e-9 : 60.0;
   tally.recovery_s.push_back(recovery);
   tally.since_kill_s.push_back(recovery);
@@ -311,7 +307,7 @@ void kill_launcher_and_watch(LaunchedCell& cell, Tally& tally, int& stopped_clea
   spdlog::info("launcher cycle {}: children stopped {}, cell back {:.2f} s after the kill",
                tally.cycles, clean ? "cleanly" : "NOT cleanly", recovery);
   // The next kill finds a whole cell.
-  wait_until(Clock::now() + 30s, [&] { return cell.running(); });
+  test::eventually([&] { return cell.running(); }, 30s);
 }
 
 json crash_recovery(const ExperimentOptions& options) {
@@ -335,9 +331,10 @@ json crash_recovery(const ExperimentOptions& options) {
   std::mt19937 random(options.seed);
   std::uniform_real_distribution<double> interval(min_s, max_s);
   json lines = json::array();
+  bool launch_stopped_cleanly = false;
   {
     LaunchedCell cell(run_dir.string(), domain);
-    if (!wait_until(Clock::now() + 90s, [&] { return cell.running(); })) {
+    if (!test::eventually([&] { return cell.running(); }, 90s)) {
       throw std::runtime_error("the cell did not come up in 90 s (logs in " + run_dir.string() +
                                "/logs)");
     }
@@ -351,7 +348,7 @@ json crash_recovery(const ExperimentOptions& options) {
         std::this_thread::sleep_until(std::max(next_kill, Clock::now()));
         kill_and_watch(cell, kComponents[i], tally);
         // The next victim must find a whole cell (a restarted gateway, say, needs the others).
-        wait_until(Clock::now() + 30s, [&] { return cell.running(); });
+        test::eventually([&] { return cell.running(); }, 30s);
       }
       json line = tally.line(kComponents[i].name);
       line["datasharing_mb_after"] = datasharing_mb();
@@ -371,8 +368,9 @@ json crash_recovery(const ExperimentOptions& options) {
       line["unclean_stops"] = unclean;
       lines.push_back(line);
     }
+    launch_stopped_cleanly = cell.stop();
   }
-  bool all_recovered = LaunchedCell::stopped_cleanly_;
+  bool all_recovered = launch_stopped_cleanly;
   for (const auto& line : lines)
     all_recovered = all_recovered && line["recovered"] == line["cycles"];
   if (all_recovered) {
