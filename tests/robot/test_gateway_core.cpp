@@ -63,6 +63,37 @@ TEST(GatewayCore, ArmedScrewMovesTheCameraAsCommanded) {
             1e-3 * moved_in_camera.z() + 1e-5);
 }
 
+// The fixed-stereo cell's screw (screw.frame_id=base): [V_R Omega_R] of paper §3.2, through every
+// guard. Once the acceleration limit let the arm reach the commanded speed, one 4 ms step must
+// move the flange as exp(xi^ dt) T.
+TEST(GatewayCore, BaseFrameScrewMovesTheFlangeAsItsExponential) {
+  Cell cell({"screw.frame_id=base"});
+  ASSERT_TRUE(cell.core.arm().accepted());
+  ScrewInput screw;
+  screw.frame_id = "base";
+  screw.twist << 0.02, -0.01, 0.015, 0.05, -0.04, 0.08;
+  cell.stream(screw, 150, 5);
+  ASSERT_EQ(cell.core.status().mode, Mode::kArmed);
+  const auto arm = kinematics::rx90_model();
+  const Eigen::Isometry3d T0 = arm.base_from_flange(cell.controller.q());
+  cell.core.submit_screw(screw);
+  cell.controller.step();
+  const Eigen::Isometry3d T1 = arm.base_from_flange(cell.controller.q());
+  const double dt = IdealController::kDt;
+  const Eigen::Isometry3d expected = geometry::se3_exp(screw.twist * dt) * T0;
+  const double moved = (T1.matrix() - T0.matrix()).norm();
+  ASSERT_GT(moved, 1e-4);
+  // Euler integration of the joints over one cycle: second order in dt.
+  EXPECT_LT((T1.matrix() - expected.matrix()).norm(), 0.01 * moved);
+  // A camera-frame screw is now refused: the frame ids are not interchangeable.
+  const Outcome o = cell.core.submit_screw(camera_screw(0.01, 0, 0, 0, 0, 0));
+  EXPECT_EQ(o.kind, Outcome::kRefused);
+}
+
+TEST(GatewayCore, UnknownScrewFrameIsAConfigurationError) {
+  EXPECT_THROW(parameters_with({"screw.frame_id=tool"}), runtime::ConfigError);
+}
+
 TEST(GatewayCore, NanScrewIsRefusedAndStopsAnArmedArm) {
   Cell cell;
   ASSERT_TRUE(cell.core.arm().accepted());

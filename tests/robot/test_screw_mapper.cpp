@@ -23,6 +23,8 @@ JointVector joints_deg(double a, double b, double c, double d, double e, double 
   return q;
 }
 
+JointVector joints_from_deg_for_spatial() { return joints_deg(10, -20, 110, 15, 40, -30); }
+
 TEST(ScrewMapper, AdjointDescribesTheSameRigidMotion) {
   const ScrewMapper mapper(kinematics::rx90_model(), mount(), 0.05, 0.05);
   Twist vc;
@@ -99,6 +101,26 @@ TEST(ScrewMapper, DampsNearASingularityWhereKdlReturnsPlus100) {
   const JointVector plain = arm.jacobian_base(q).inverse() * base;
   EXPECT_GT(plain.norm(), 100.0);
   EXPECT_LT((ours.qdot - qdot.data).norm(), 1e-6 * std::max(1.0, ours.qdot.norm()));
+}
+
+// Paper §3.2: the fixed-stereo servo's screw [V_R Omega_R] moves every point p of the effector at
+// V_R + Omega_R x p (base axes): over a step the flange must move as exp(xi^ dt) T.
+TEST(ScrewMapper, SpatialTwistMovesTheFlangeAsItsExponential) {
+  const auto arm = kinematics::rx90_model();
+  const ScrewMapper mapper(arm, mount(), 0.05, 0.05);
+  const JointVector q = joints_from_deg_for_spatial();
+  Twist xi;
+  xi << 0.03, -0.02, 0.01, 0.1, -0.05, 0.2;
+  const DlsSolution sol = mapper.joints_from_spatial_twist(q, xi);
+  ASSERT_EQ(sol.lambda, 0.0);
+  const double dt = 1e-6;
+  const Eigen::Isometry3d T0 = arm.base_from_flange(q);
+  const Eigen::Isometry3d T1 = arm.base_from_flange(q + sol.qdot * dt);
+  const Eigen::Isometry3d expected = geometry::se3_exp(xi * dt) * T0;
+  EXPECT_LT((T1.matrix() - expected.matrix()).norm() / dt, 1e-5);
+  // The flange origin's velocity is not V_R here (it is 0.6 m from the base origin): a mapper
+  // that took V_R for the flange's velocity would fail the check above.
+  EXPECT_GT((mapper.base_twist_from_spatial(q, xi) - xi).norm(), 0.05);
 }
 
 }  // namespace

@@ -21,8 +21,10 @@ void GatewayParameters::declare(runtime::Parameters& p) {
             "SCHED_FIFO priority of the thread that answers the controller's cycles (0: normal "
             "scheduling); only that thread, so DDS's threads never compete with it",
             Range{0, 99});
-  p.declare("screw.frame_id", screw_frame, "camera",
-            "the only frame id a VelocityScrew may carry (the camera's body twist)");
+  p.declare("screw.frame_id", screw_frame, std::string(kCameraFrame),
+            "the only frame id a VelocityScrew may carry: 'camera' (the eye-in-hand camera's body "
+            "twist) or 'base' (the fixed-stereo servo's [V_R Omega_R]: w and the velocity of the "
+            "point at the base origin, base axes)");
   p.declare("screw.deadline_ms", deadline_ms, 100.0,
             "hold the last accepted screw this long, then a controlled stop, ms", Range{1, 10000});
   p.declare("screw.refuse_linear", refuse_linear, 1.0,
@@ -99,6 +101,10 @@ void GatewayParameters::validate() const {
   }
   if (backoff_max_ms < backoff_initial_ms) {
     fail("controller.backoff_max_ms must be at least controller.backoff_initial_ms");
+  }
+  if (screw_frame != kCameraFrame && screw_frame != kBaseFrame) {
+    fail("screw.frame_id '" + screw_frame + "' is neither '" + kCameraFrame + "' nor '" +
+         kBaseFrame + "'");
   }
   if (refuse_linear < max_linear || refuse_angular < max_angular) {
     fail(

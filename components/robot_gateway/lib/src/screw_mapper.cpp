@@ -58,6 +58,19 @@ DlsSolution ScrewMapper::joints_from_base_twist(const JointVector& q,
   return damped_least_squares(arm_.jacobian_base(q), base_twist, epsilon_, lambda_max_);
 }
 
+Twist ScrewMapper::base_twist_from_spatial(const JointVector& q,
+                                           const Twist& spatial_twist) const {
+  const Eigen::Vector3d origin = arm_.base_from_flange(q).translation();
+  Twist base_twist = spatial_twist;
+  base_twist.head<3>() += spatial_twist.tail<3>().cross(origin);
+  return base_twist;
+}
+
+DlsSolution ScrewMapper::joints_from_spatial_twist(const JointVector& q,
+                                                   const Twist& spatial_twist) const {
+  return joints_from_base_twist(q, base_twist_from_spatial(q, spatial_twist));
+}
+
 double ScrewMapper::condition(const JointVector& q) const {
   return kinematics::condition_number(arm_.jacobian_flange(q));
 }

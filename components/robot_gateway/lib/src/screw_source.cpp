@@ -53,10 +53,16 @@ MotionDemand ScrewSource::demand(const JointVector& q, Nanoseconds now, double c
                     std::to_string(static_cast<double>(since.count()) * 1e-6) + " ms"};
     return d;
   }
-  const double s = twist_scale(screw_, params_.max_linear, params_.max_angular);
-  MotionDemand d = cartesian_demand(
-      mapper_, q,
-      mapper_.joints_from_camera_twist(q, params_.guard_velocity ? screw_ * s : screw_));
+  // The clamp acts on the flange's own motion in both frames: for a base-frame screw, on the
+  // velocity of the flange origin, not on V_R (the velocity of the point at the base origin,
+  // which w alone makes large at the RX90's reach).
+  const bool base = params_.screw_frame == kBaseFrame;
+  const Twist moving = base ? mapper_.base_twist_from_spatial(q, screw_) : screw_;
+  const double s = twist_scale(moving, params_.max_linear, params_.max_angular);
+  const Twist clamped = params_.guard_velocity ? Twist(moving * s) : moving;
+  MotionDemand d = cartesian_demand(mapper_, q,
+                                    base ? mapper_.joints_from_base_twist(q, clamped)
+                                         : mapper_.joints_from_camera_twist(q, clamped));
   if (s < 1.0 && params_.guard_velocity) d.limits |= limit::kVelocity;
   return d;
 }

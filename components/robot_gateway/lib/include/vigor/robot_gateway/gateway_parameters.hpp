@@ -10,6 +10,10 @@
 
 namespace vigor::robot_gateway {
 
+// The frame ids a VelocityScrew may carry (screw.frame_id picks one per cell).
+inline constexpr const char* kCameraFrame = "camera";  // eye-in-hand camera's body twist
+inline constexpr const char* kBaseFrame = "base";      // spatial twist [V_R Omega_R], base axes
+
 struct GatewayParameters {
   // Controller link
   std::string controller_host;
@@ -20,7 +24,7 @@ struct GatewayParameters {
   double state_timeout_ms = 0;  // no State for this long: the link is treated as lost
   int realtime_priority = 0;    // SCHED_FIFO of the controller link's thread (0: normal)
   // Screw input
-  std::string screw_frame;                             // the only frame id accepted ("camera")
+  std::string screw_frame;                             // the only frame id accepted: kCameraFrame or kBaseFrame
   double deadline_ms = 0;                              // hold the last screw this long, then stop
   double refuse_linear = 0;                            // m/s: a screw faster than this is refused
   double refuse_angular = 0;                           // rad/s

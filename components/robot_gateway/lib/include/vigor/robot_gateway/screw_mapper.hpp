@@ -43,8 +43,15 @@ class ScrewMapper {
 
   DlsSolution joints_from_camera_twist(const JointVector& q, const Twist& camera_twist) const;
   DlsSolution joints_from_flange_twist(const JointVector& q, const Twist& flange_twist) const;
-  // A flange twist expressed in the base frame (Cartesian jog).
+  // A flange twist expressed in the base frame (Cartesian jog): (v of the flange origin, w),
+  // base axes.
   DlsSolution joints_from_base_twist(const JointVector& q, const Twist& base_twist) const;
+  // The spatial twist of paper §3.2, [V_R Omega_R]: w and the velocity of the point at the base
+  // origin, both in base axes (what the fixed-stereo servo sends, frame id "base"). A point p of
+  // the flange moves at V_R + w x p, so the flange origin o at V_R + w x o; then as above. Over a
+  // step dt the flange moves as base_from_flange' = exp(xi^ dt) base_from_flange.
+  Twist base_twist_from_spatial(const JointVector& q, const Twist& spatial_twist) const;
+  DlsSolution joints_from_spatial_twist(const JointVector& q, const Twist& spatial_twist) const;
 
   double condition(const JointVector& q) const;
   const kinematics::ArmModel& arm() const { return arm_; }
