@@ -10,6 +10,7 @@
 #include "vigor/cell/cell_model_parameters.hpp"
 #include "vigor/geometry/camera_model.hpp"
 #include "vigor/scene/renderer.hpp"
+#include "vigor/sim_camera/render_config.hpp"
 
 namespace vigor::runtime {
 class Parameters;
@@ -17,28 +18,16 @@ class Parameters;
 
 namespace vigor::sim_camera {
 
-struct CellViewConfig {
+struct CellViewConfig : RenderConfig {
   cell::CellModelParameters cell;  // the truth it renders
 
   std::string model_file;
   std::string camera_info_file;  // empty: the nominal camera (640 x 480, f = 800 px, no distortion)
 
-  int supersampling = 3;
-  double noise_sigma = 2;
-  double blur_sigma = 0;
-  bool clutter = true;
-  double background_grey = 60;
-  int clutter_seed = 1;
-  double occlusion_fraction = 0;
-  bool occlusion_ellipse = false;
-  double manufacturing_error = 0;  // m
-  int seed = 1;
-
   // Binds every field to `p` (defaults applied at once). Keys: cell.*, model_file,
   // camera_info_file, render.*.
   void declare(runtime::Parameters& p);
 
-  scene::RenderOptions render_options() const;
   // From camera_info_file (throws std::runtime_error naming the file and the field), else nominal.
   geometry::CameraIntrinsics intrinsics() const;
 };

@@ -1,0 +1,27 @@
+#pragma once
+// One fixed camera's intrinsics and pose in the robot base frame from the control patches shown
+// by the robot at a set of poses: each patch's position in the base frame comes from the
+// forward kinematics (what the controller reports) and the patch layout, its pixel from the
+// detector. The points fill a volume, not a plane, so one "view" suffices: a linear estimate of
+// the 3x4 projection (normalised DLT, Hartley & Zisserman §7.1) decomposed into K, R, t seeds
+// cv::calibrateCamera (CALIB_USE_INTRINSIC_GUESS, k1 k2 estimated, tangential and k3 fixed at
+// 0), which refines everything by Levenberg-Marquardt and reports standard deviations.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "vigor/stereo/rig_calibration.hpp"
+
+namespace vigor::stereo {
+
+struct PatchCorrespondence {
+  Eigen::Vector3d point_in_base;
+  Eigen::Vector2d pixel;
+};
+
+// Throws std::invalid_argument with fewer than 12 correspondences or points that do not fill a
+// volume (all within 1 % of a plane of their spread), std::runtime_error if the solve fails.
+CameraCalibration calibrate_fixed_camera(const std::string& name, int width, int height,
+                                         const std::vector<PatchCorrespondence>& correspondences);
+
+}  // namespace vigor::stereo

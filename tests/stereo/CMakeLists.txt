@@ -1,0 +1,11 @@
+# The fixed-stereo configuration's libraries (paper §3): patch layout and rig calibration files,
+# the rig's rendered view, patch detection, identification and tracking, triangulation, the
+# calibration solve, and the image-based servo law.
+vigor_add_gtest(vigor_test_stereo
+  SOURCES test_stereo_files.cpp test_rig_view.cpp test_patch_tracking.cpp
+          test_rig_calibration.cpp test_ibvs_law.cpp
+  DEPS vigor_stereo vigor_sim_camera vigor_marker_tracker vigor_ibvs_servo vigor_kinematics
+       vigor_runtime_parameters
+  LABELS unit)
+target_compile_definitions(vigor_test_stereo PRIVATE
+  VIGOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
