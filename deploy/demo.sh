@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The demo command of the README: installs what is missing, builds, then runs the simulated
-# eye-in-hand cell (every process on this machine) through the paper's experiment: teach by
-# showing, move away, arm, servo home; prints the final error; exit 0 on convergence.
+# The demo command of the README: installs what is missing, builds, then runs the paper's two
+# configurations on simulated cells (every process on this machine): the eye-in-hand experiment
+# (teach by showing, move away, arm, servo home) and then the fixed-stereo one (register the
+# patches' image position, move away, arm, servo home in the images); prints each final error;
+# exit 0 when both converged.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -9,12 +11,13 @@ usage() {
   cat <<'EOF'
 Usage: deploy/demo.sh [--verbose] [vigor launch options...]
 
-Installs what is missing, builds, then runs the simulated eye-in-hand cell through the paper's
-experiment (teach by showing, move away, arm, servo home) and prints the final error. Exit 0 when
-the servo converged within tolerance.
+Installs what is missing, builds, then runs the paper's two configurations on simulated cells:
+the eye-in-hand experiment (teach by showing, move away, arm, servo home) and the fixed-stereo
+one (register the control patches' image position, move away, arm, servo home in the images),
+and prints each final error. Exit 0 when both servos converged within tolerance.
 
 By default it prints the steps as they happen and the result; the build's log, each process's
-log and the recording (demo.mcap) go to the run folder, whose path it prints first
+log and the recordings (demo.mcap, demo-fixed-stereo.mcap) go to the run folder, whose path it prints first
 ($VIGOR_RUN_DIR, default build/run/demo-<date>-<time>).
 
   --verbose   print the build and every process's output here too
@@ -53,7 +56,15 @@ quietly build "$root/deploy/build.sh"
 [ "$verbose" = 1 ] || echo "demo: built (log: $VIGOR_RUN_DIR/build.log)"
 
 fastdds shm clean >/dev/null 2>&1 || true
-summary=(--summary --show eye_in_hand_demo)
-[ "$verbose" = 1 ] && summary=()
-exec "$root/build/bin/vigor" launch --log-dir "$VIGOR_RUN_DIR" "${summary[@]}" \
-  "$root/deploy/cell-eye-in-hand.yaml" "$root/deploy/demo-eye-in-hand.yaml" "${launch_args[@]}"
+run_cell() {
+  local show="$1"
+  shift
+  local summary=(--summary --show "$show")
+  [ "$verbose" = 1 ] && summary=()
+  "$root/build/bin/vigor" launch --log-dir "$VIGOR_RUN_DIR/$show" "${summary[@]}" "$@" \
+    "${launch_args[@]}"
+}
+echo "demo: 1/2 eye-in-hand (paper §2)"
+run_cell eye_in_hand_demo "$root/deploy/cell-eye-in-hand.yaml" "$root/deploy/demo-eye-in-hand.yaml"
+echo "demo: 2/2 fixed stereo (paper §3-4.1)"
+run_cell fixed_stereo_demo "$root/deploy/cell-fixed-stereo.yaml" "$root/deploy/demo-fixed-stereo.yaml"

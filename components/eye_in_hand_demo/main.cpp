@@ -11,6 +11,7 @@
 
 #include "vigor/geometry/se3.hpp"
 #include "vigor/kinematics/rx90.hpp"
+#include "vigor/operator_tool/cell_client.hpp"
 #include "vigor/runtime/logging.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/stop_signal.hpp"
@@ -23,91 +24,7 @@ using runtime::QosKind;
 
 namespace {
 
-class Cell {
- public:
-  explicit Cell(runtime::Participant& p)
-      : commands_(p, "operator/command", QosKind::kEvent),
-        joints_(p, "robot/joint_state", QosKind::kState,
-                [this](const msg::JointState& m, const runtime::SampleMeta&) {
-                  if (m.position().size() < 6) return;
-                  std::lock_guard lock(mutex_);
-                  for (int i = 0; i < 6; ++i) q_(i) = m.position()[i];
-                  have_q_ = true;
-                }),
-        status_(p, "robot/status", QosKind::kLatched,
-                [this](const msg::RobotStatus& m, const runtime::SampleMeta&) {
-                  std::lock_guard lock(mutex_);
-                  status_msg_ = m;
-                }),
-        health_(p, "health", QosKind::kLatched,
-                [this](const msg::Health& m, const runtime::SampleMeta&) {
-                  std::lock_guard lock(mutex_);
-                  for (const auto& kv : m.stats()) {
-                    stats_[m.name().to_string() + "." + kv.key().to_string()] = kv.value();
-                  }
-                  messages_[m.name().to_string()] = m.message().to_string();
-                }) {}
-
-  void send(msg::OperatorAction action, const std::string& target,
-            const std::vector<double>& values = {}) {
-    msg::OperatorCommand c;
-    c.header().stamp_ns(runtime::now_ns());
-    c.header().seq(++seq_);
-    c.target(target);
-    c.action(action);
-    c.values(values);
-    c.issuer("eye_in_hand_demo");
-    commands_.publish(c);
-  }
-  std::optional<JointVector> joints() {
-    std::lock_guard lock(mutex_);
-    if (!have_q_) return std::nullopt;
-    return q_;
-  }
-  std::optional<msg::RobotMode> mode() {
-    std::lock_guard lock(mutex_);
-    if (!status_msg_) return std::nullopt;
-    return status_msg_->mode();
-  }
-  std::string stop_reason() {
-    std::lock_guard lock(mutex_);
-    return status_msg_ ? status_msg_->stop_reason().to_string() : "";
-  }
-  double stat(const std::string& key, double fallback = -1) {
-    std::lock_guard lock(mutex_);
-    auto it = stats_.find(key);
-    return it == stats_.end() ? fallback : it->second;
-  }
-  int command_readers() const { return commands_.matched(); }
-
- private:
-  std::mutex mutex_;
-  JointVector q_ = JointVector::Zero();
-  bool have_q_ = false;
-  std::optional<msg::RobotStatus> status_msg_;
-  std::map<std::string, double> stats_;
-  std::map<std::string, std::string> messages_;
-  uint64_t seq_ = 0;
-  runtime::Publisher<msg::OperatorCommand> commands_;
-  runtime::Subscriber<msg::JointState> joints_;
-  runtime::Subscriber<msg::RobotStatus> status_;
-  runtime::Subscriber<msg::Health> health_;
-};
-
-// Waits until `done` holds; false on timeout or stop request. The steps are logged at info, the
-// waits inside them at debug (`--log-level debug`).
-bool wait_until(const std::string& what, double timeout_s, const std::function<bool()>& done) {
-  spdlog::debug("waiting: {}", what);
-  const auto until = std::chrono::steady_clock::now() +
-                     std::chrono::duration_cast<std::chrono::nanoseconds>(
-                         std::chrono::duration<double>(timeout_s));
-  while (std::chrono::steady_clock::now() < until) {
-    if (done()) return true;
-    if (runtime::StopSignal::wait_for(std::chrono::milliseconds(20))) return false;
-  }
-  spdlog::error("timeout after {} s: {}", timeout_s, what);
-  return false;
-}
+using operator_tool::wait_until;
 
 struct PoseDifference {
   double translation_mm, rotation_deg;
@@ -154,7 +71,7 @@ int main(int argc, char** argv) {
   try {
     runtime::Participant participant(
         runtime::ParticipantOptions{"eye_in_hand_demo", domain, "", "vigor_participant"});
-    Cell cell(participant);
+    operator_tool::CellClient cell(participant, "eye_in_hand_demo");
     const auto arm = kinematics::rx90_model();
 
     spdlog::info("step 1/4: wait for the cell: robot connected and disarmed, tracker TRACKING");

@@ -42,6 +42,7 @@ std::map<std::string, std::string> external_tools() {
       {"op", "operator commands: status, arm, disarm, stop, clear, jog, move-to, teach"},
       {"track", "track a CAD model through a folder of images (offline)"},
       {"calibrate-camera", "camera intrinsics from chessboard images"},
+      {"calibrate-rig", "the fixed stereo rig from the robot's control patches"},
       {"camera-probe", "list GigE Vision cameras and their features"},
   };
   std::map<std::string, std::string> found;

@@ -16,3 +16,11 @@ add_dependencies(test_cell_loop_agreement vigor robot_sim robot_gateway sim_came
 # The cell's world model (common/cell).
 vigor_add_gtest(test_cell_model SOURCES test_cell_model.cpp
   DEPS vigor_cell vigor_geometry vigor_runtime_parameters vigor_test_support LABELS unit)
+
+# The fixed-stereo cell (paper §3-4.1) end to end, and its patch-loss policy.
+vigor_add_gtest(test_fixed_stereo_cell SOURCES test_fixed_stereo_cell.cpp
+  DEPS vigor_operator_tool vigor_sim_camera vigor_runtime vigor_runtime_process vigor_test_support
+       nlohmann_json::nlohmann_json
+  LABELS integration safety TIMEOUT 400 RUN_SERIAL)
+add_dependencies(test_fixed_stereo_cell vigor robot_sim robot_gateway stereo_sim marker_tracker
+  ibvs_servo fixed_stereo_demo)

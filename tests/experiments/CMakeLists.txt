@@ -63,3 +63,8 @@ vigor_add_gtest(vigor_test_crash_recovery
   DEPS vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
   LABELS integration safety TIMEOUT 600)
 add_dependencies(vigor_test_crash_recovery vigor_experiment)
+
+# The fixed-stereo experiments (exp_fixed_stereo.cpp): the rig, the patch tracker, the stereo
+# law and the gateway's screw mapping in one process.
+target_link_libraries(vigor_experiment PRIVATE vigor_sim_camera vigor_marker_tracker
+  vigor_ibvs_servo vigor_robot_gateway vigor_stereo)

@@ -89,6 +89,19 @@ TEST(RigCalibration, LandsWithinItsOwnUncertaintyOfTheTruth) {
   }
 }
 
+TEST(RigCalibration, AMisidentifiedPoseIsLeftOut) {
+  auto view = sim_camera::RigView::from_config(rig_config({"render.noise_sigma=2"}));
+  auto points = sightings(view, 0, calibration_poses(16, 9));
+  ASSERT_GE(points.size(), 40u);
+  // One pose's patches 1 and 2 swapped, as a wrong identification would.
+  std::swap(points[8].pixel, points[9].pixel);
+  const auto& k = view.camera(0).intrinsics;
+  const CameraCalibration cal = calibrate_fixed_camera("left", k.width, k.height, points);
+  EXPECT_EQ(cal.rejected, 2);
+  EXPECT_LT(cal.residual_rms_px, 0.1);
+  EXPECT_LT(std::abs(cal.intrinsics.fx - k.fx), 4 * cal.std_focal.x());
+}
+
 TEST(RigCalibration, PlanarPointsAreRefused) {
   std::vector<PatchCorrespondence> flat;
   for (int i = 0; i < 20; ++i) {

@@ -1,6 +1,7 @@
 #include "vigor/stereo/calibration_solver.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
@@ -55,7 +56,8 @@ Eigen::Matrix<double, 3, 4> projection_by_dlt(const std::vector<PatchCorresponde
 }  // namespace
 
 CameraCalibration calibrate_fixed_camera(const std::string& name, int width, int height,
-                                         const std::vector<PatchCorrespondence>& correspondences) {
+                                         const std::vector<PatchCorrespondence>& correspondences,
+                                         DistortionFit distortion) {
   if (correspondences.size() < 12) {
     throw std::invalid_argument("calibration of " + name + ": " +
                                 std::to_string(correspondences.size()) +
@@ -91,29 +93,72 @@ CameraCalibration calibrate_fixed_camera(const std::string& name, int width, int
   cv::Mat K = cv::Mat::eye(3, 3, CV_64F);
   K.at<double>(0, 0) = std::abs(K0.at<double>(0, 0));
   K.at<double>(1, 1) = std::abs(K0.at<double>(1, 1));
-  K.at<double>(0, 2) = K0.at<double>(0, 2);
-  K.at<double>(1, 2) = K0.at<double>(1, 2);
+  // A principal point outside the image (the DLT thrown by a mis-identified sighting) is no
+  // seed: the image centre is.
+  const double cx = K0.at<double>(0, 2), cy = K0.at<double>(1, 2);
+  const bool inside = cx > 0 && cx < width - 1 && cy > 0 && cy < height - 1;
+  K.at<double>(0, 2) = inside ? cx : 0.5 * (width - 1);
+  K.at<double>(1, 2) = inside ? cy : 0.5 * (height - 1);
   if (!cv::checkRange(K) || K.at<double>(0, 0) <= 0) {
     throw std::runtime_error("calibration of " + name + ": the linear solution is degenerate");
   }
 
-  std::vector<std::vector<cv::Point3f>> object(1);
-  std::vector<std::vector<cv::Point2f>> image(1);
-  for (const auto& c : correspondences) {
-    object[0].emplace_back(static_cast<float>(c.point_in_base.x()),
-                           static_cast<float>(c.point_in_base.y()),
-                           static_cast<float>(c.point_in_base.z()));
-    image[0].emplace_back(static_cast<float>(c.pixel.x()), static_cast<float>(c.pixel.y()));
-  }
-  cv::Mat dist = cv::Mat::zeros(5, 1, CV_64F);
+  // A sighting whose patches were mis-identified fits nothing: solve, drop the sightings far
+  // beyond the others' residual, solve again (at most three rounds).
+  std::vector<PatchCorrespondence> kept = correspondences;
+  cv::Mat dist, std_intrinsics, std_extrinsics, per_view;
   std::vector<cv::Mat> rvecs, tvecs;
-  cv::Mat std_intrinsics, std_extrinsics, per_view;
-  const int flags = cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K3;
-  const double rms = cv::calibrateCamera(
-      object, image, cv::Size(width, height), K, dist, rvecs, tvecs, std_intrinsics,
-      std_extrinsics, per_view, flags,
-      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-12));
-  if (!std::isfinite(rms)) throw std::runtime_error("calibration of " + name + ": no solution");
+  double rms = 0;
+  int rejected = 0;
+  const cv::Mat K_seed = K.clone();
+  int flags = cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K3;
+  if (distortion != DistortionFit::kK1K2) flags |= cv::CALIB_FIX_K2;
+  if (distortion == DistortionFit::kNone) flags |= cv::CALIB_FIX_K1;
+  for (int round = 0; round < 4; ++round) {
+    std::vector<std::vector<cv::Point3f>> object(1);
+    std::vector<std::vector<cv::Point2f>> image(1);
+    for (const auto& c : kept) {
+      object[0].emplace_back(static_cast<float>(c.point_in_base.x()),
+                             static_cast<float>(c.point_in_base.y()),
+                             static_cast<float>(c.point_in_base.z()));
+      image[0].emplace_back(static_cast<float>(c.pixel.x()), static_cast<float>(c.pixel.y()));
+    }
+    K = K_seed.clone();
+    dist = cv::Mat::zeros(5, 1, CV_64F);
+    try {
+      rms = cv::calibrateCamera(
+          object, image, cv::Size(width, height), K, dist, rvecs, tvecs, std_intrinsics,
+          std_extrinsics, per_view, flags,
+          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-12));
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error("calibration of " + name + ": " + e.err);
+    }
+    if (!std::isfinite(rms)) throw std::runtime_error("calibration of " + name + ": no solution");
+    if (round == 3) break;
+    std::vector<cv::Point2f> projected;
+    cv::projectPoints(object[0], rvecs[0], tvecs[0], K, dist, projected);
+    std::vector<double> errors;
+    for (std::size_t i = 0; i < projected.size(); ++i) {
+      errors.push_back(std::hypot(projected[i].x - image[0][i].x, projected[i].y - image[0][i].y));
+    }
+    std::vector<double> sorted = errors;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                     sorted.end());
+    const double limit = std::max(0.5, 8.0 * sorted[sorted.size() / 2]);
+    std::vector<PatchCorrespondence> inliers;
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      if (errors[i] <= limit) inliers.push_back(kept[i]);
+    }
+    if (inliers.size() == kept.size()) break;
+    rejected += static_cast<int>(kept.size() - inliers.size());
+    if (inliers.size() < 12) {
+      throw std::runtime_error("calibration of " + name + ": only " +
+                               std::to_string(inliers.size()) +
+                               " sightings agree with each other; the patches were not identified "
+                               "reliably");
+    }
+    kept = std::move(inliers);
+  }
 
   CameraCalibration out;
   out.name = name;
@@ -129,7 +174,8 @@ CameraCalibration calibrate_fixed_camera(const std::string& name, int width, int
   const Eigen::Vector3d t(tvecs[0].at<double>(0), tvecs[0].at<double>(1), tvecs[0].at<double>(2));
   out.base_from_camera = geometry::from_translation_rotvec(t, r).inverse();
   out.residual_rms_px = rms;
-  out.points = static_cast<int>(correspondences.size());
+  out.points = static_cast<int>(kept.size());
+  out.rejected = rejected;
   auto sd = [](const cv::Mat& m, int i) { return m.empty() ? 0.0 : m.at<double>(i); };
   out.std_focal = {sd(std_intrinsics, 0), sd(std_intrinsics, 1)};
   out.std_principal_point = {sd(std_intrinsics, 2), sd(std_intrinsics, 3)};

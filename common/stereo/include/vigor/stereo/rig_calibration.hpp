@@ -30,6 +30,7 @@ struct CameraCalibration {
   Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();
   double residual_rms_px = 0;
   int points = 0;
+  int rejected = 0;  // sightings the solve left out as inconsistent (not kept in the file)
   // One standard deviation of the solve (OpenCV's, from the residual and the Jacobian), in the
   // parameters it estimated: camera_from_base's translation (m) and rotation vector (rad).
   Eigen::Vector3d std_translation = Eigen::Vector3d::Zero();

@@ -1,0 +1,261 @@
+// stereo_sim: the fixed stereo rig of the simulated cell. Both cameras expose at the same
+// instant (one stamp for the pair, as a hardware trigger gives), render the part and the effector
+// from the latest robot/joint_state (RigView), and publish latency_ms later through one
+// CameraPublisher each (camera/<name>/frame, /image, /info).
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "vigor/camera_publisher/camera_publisher.hpp"
+#include "vigor/runtime/component.hpp"
+#include "vigor/runtime/subscriber.hpp"
+#include "vigor/runtime/time.hpp"
+#include "vigor/sim_camera/delay_line.hpp"
+#include "vigor/sim_camera/eye_in_hand_view.hpp"
+#include "vigor/sim_camera/rig_view.hpp"
+
+namespace vigor::sim_camera {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct StereoSimConfig {
+  RigViewConfig view;
+  std::string joint_state_topic;
+  double rate_hz = 0, latency_ms = 0, joint_state_timeout_ms = 0;
+  std::vector<double> hidden_patches;
+  double hidden_from_s = 0, hidden_for_s = 0;
+
+  void declare(runtime::Parameters& p) {
+    view.declare(p);
+    p.declare("topics.joint_state", joint_state_topic, "robot/joint_state",
+              "JointState input: the 6 arm joints first");
+    p.declare("rate_hz", rate_hz, 25.0, "exposures per second (both cameras at once)",
+              {1.0, 100.0});
+    p.declare("latency_ms", latency_ms, 0.0,
+              "exposure-to-publish latency of both frames (rendering included)", {0.0, 1000.0});
+    p.declare("joint_state_timeout_ms", joint_state_timeout_ms, 500.0,
+              "a joint state older than this is reported stale (WARNING; frames go on)",
+              {1.0, 60000.0});
+    p.declare("occlusion.patch_ids", hidden_patches, {},
+              "patches hidden from both cameras for a while (a cable in the way; empty: none)", 0,
+              {1, 64});
+    p.declare("occlusion.from_s", hidden_from_s, 0.0,
+              "when it disappears, seconds after the first frame", {0.0, 1e6});
+    p.declare("occlusion.for_s", hidden_for_s, 0.0, "for how long, s (0: for ever)", {0.0, 1e6});
+  }
+};
+
+struct Exposure {
+  int64_t stamp_ns = 0;
+  std::vector<cv::Mat> images;  // one per camera, mono8, continuous
+};
+
+camera_publisher::PixelView pixels_of(const cv::Mat& mono8) {
+  const auto step = static_cast<uint32_t>(mono8.cols);
+  return {mono8.data,
+          static_cast<size_t>(step) * static_cast<size_t>(mono8.rows),
+          static_cast<uint32_t>(mono8.cols),
+          static_cast<uint32_t>(mono8.rows),
+          step,
+          "mono8"};
+}
+
+class StereoSim {
+ public:
+  StereoSim(runtime::Context& ctx, const StereoSimConfig& config)
+      : ctx_(ctx),
+        config_(config),
+        view_(RigView::from_config(config.view)),
+        period_(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz))),
+        latency_(std::chrono::nanoseconds(static_cast<int64_t>(config.latency_ms * 1e6))),
+        joint_sub_(
+            ctx.participant(), config.joint_state_topic, runtime::QosKind::kState,
+            [this](const msg::JointState& m, const runtime::SampleMeta&) { on_joint_state(m); }),
+        delay_line_([this](Exposure& e) {
+          try {
+            for (std::size_t i = 0; i < e.images.size(); ++i) {
+              cameras_[i]->publish(e.stamp_ns, pixels_of(e.images[i]));
+            }
+          } catch (const std::exception& ex) {
+            spdlog::error("stereo_sim: publishing failed: {}", ex.what());
+          }
+        }) {
+    for (std::size_t i = 0; i < view_.camera_count(); ++i) {
+      const auto& c = view_.camera(i);
+      cameras_.push_back(
+          std::make_unique<camera_publisher::CameraPublisher>(ctx.participant(), c.name, c.name));
+      cameras_.back()->publish_info(c.intrinsics);
+    }
+    ctx.health().set(msg::HEALTH_WARNING, "waiting for " + config.joint_state_topic);
+    render_thread_ = std::thread([this] { render_loop(); });
+    ctx.every(std::chrono::seconds(1), [this] { report(); });
+    const auto& k = view_.camera(0).intrinsics;
+    spdlog::info(
+        "stereo_sim: {} cameras {}x{} f={} px, baseline {} m at {} m, at {} Hz, latency {} ms",
+        view_.camera_count(), k.width, k.height, k.fx, config.view.rig.baseline,
+        config.view.rig.distance, config.rate_hz, config.latency_ms);
+  }
+
+  ~StereoSim() {
+    {
+      std::lock_guard lock(stop_mutex_);
+      stopping_ = true;
+    }
+    stop_changed_.notify_all();
+    if (render_thread_.joinable()) render_thread_.join();
+    delay_line_.stop();
+  }
+  StereoSim(const StereoSim&) = delete;
+  StereoSim& operator=(const StereoSim&) = delete;
+
+ private:
+  void on_joint_state(const msg::JointState& m) {
+    std::vector<std::string> names;
+    for (const auto& n : m.name()) names.push_back(n.to_string());
+    std::string why;
+    auto joints = cell_joints_from(names, m.position(), &why);
+    std::lock_guard lock(joints_mutex_);
+    if (!joints) {
+      if (++rejected_joint_states_ % 100 == 1) {
+        spdlog::warn("{}: joint state refused ({} so far): {}", config_.joint_state_topic,
+                     rejected_joint_states_, why);
+      }
+      return;
+    }
+    latest_ = joints->q;
+    last_joint_rx_ = Clock::now();
+  }
+
+  // Exposures on a fixed grid; an overrun skips exposures, it never bursts to catch up.
+  void render_loop() {
+    auto next = Clock::now();
+    std::unique_lock stop_lock(stop_mutex_);
+    while (!stopping_) {
+      next += period_;
+      if (stop_changed_.wait_until(stop_lock, next, [this] { return stopping_; })) break;
+      if (Clock::now() - next > period_) next = Clock::now();
+      stop_lock.unlock();
+      try {
+        expose();
+      } catch (const std::exception& e) {
+        spdlog::error("stereo_sim: rendering failed: {}", e.what());
+        ctx_.health().set(msg::HEALTH_CRITICAL, std::string("rendering failed: ") + e.what());
+      }
+      stop_lock.lock();
+    }
+  }
+
+  std::set<std::uint32_t> hidden_now(Clock::time_point now) {
+    if (config_.hidden_patches.empty()) return {};
+    if (!first_exposure_) first_exposure_ = now;
+    const double t = std::chrono::duration<double>(now - *first_exposure_).count();
+    const bool hidden = t >= config_.hidden_from_s &&
+                        (config_.hidden_for_s <= 0 || t < config_.hidden_from_s + config_.hidden_for_s);
+    if (!hidden) return {};
+    std::set<std::uint32_t> ids;
+    for (double id : config_.hidden_patches) ids.insert(static_cast<std::uint32_t>(id));
+    return ids;
+  }
+
+  void expose() {
+    std::optional<kinematics::JointVector> q;
+    {
+      std::lock_guard lock(joints_mutex_);
+      q = latest_;
+    }
+    if (!q) return;
+    Exposure e;
+    e.stamp_ns = runtime::now_ns();  // one exposure time for the pair
+    const auto exposed = Clock::now();
+    const auto hidden = hidden_now(exposed);
+    for (std::size_t i = 0; i < view_.camera_count(); ++i) {
+      cv::Mat image = view_.render(i, *q, hidden);
+      e.images.push_back(image.isContinuous() ? image : image.clone());
+    }
+    const double render_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - exposed).count();
+    {
+      std::lock_guard lock(stats_mutex_);
+      render_ms_sum_ += render_ms;
+      ++rendered_;
+      patches_hidden_ = hidden.size();
+    }
+    delay_line_.push(exposed + latency_, std::move(e));
+  }
+
+  void report() {
+    auto& h = ctx_.health();
+    double render_ms = 0;
+    std::size_t hidden = 0;
+    {
+      std::lock_guard lock(stats_mutex_);
+      if (rendered_ > 0) render_ms = render_ms_sum_ / static_cast<double>(rendered_);
+      render_ms_sum_ = 0;
+      rendered_ = 0;
+      hidden = patches_hidden_;
+    }
+    h.set_stat("render_ms", render_ms);  // both cameras
+    h.set_stat("latency_ms", config_.latency_ms);
+    h.set_stat("patches_hidden", static_cast<double>(hidden));
+    h.set_stat("frames", static_cast<double>(cameras_.front()->counters().frames));
+    for (auto& c : cameras_) c->report(h);
+    bool have = false;
+    double age_ms = 0;
+    {
+      std::lock_guard lock(joints_mutex_);
+      have = latest_.has_value();
+      age_ms = std::chrono::duration<double, std::milli>(Clock::now() - last_joint_rx_).count();
+    }
+    if (!have) {
+      h.set(msg::HEALTH_WARNING, "waiting for " + config_.joint_state_topic);
+    } else if (age_ms > config_.joint_state_timeout_ms) {
+      h.set(msg::HEALTH_WARNING, config_.joint_state_topic + " stale: last one " +
+                                     std::to_string(static_cast<int>(age_ms)) + " ms ago");
+    } else {
+      h.set(msg::HEALTH_OK, "rendering");
+    }
+  }
+
+  runtime::Context& ctx_;
+  const StereoSimConfig& config_;
+  RigView view_;  // the render thread's alone after construction
+  const Clock::duration period_, latency_;
+  std::vector<std::unique_ptr<camera_publisher::CameraPublisher>> cameras_;
+  std::optional<Clock::time_point> first_exposure_;  // render thread only
+
+  std::mutex joints_mutex_;
+  std::optional<kinematics::JointVector> latest_;
+  Clock::time_point last_joint_rx_{};
+  uint64_t rejected_joint_states_ = 0;
+
+  std::mutex stats_mutex_;
+  double render_ms_sum_ = 0;
+  uint64_t rendered_ = 0;
+  std::size_t patches_hidden_ = 0;
+
+  runtime::Subscriber<msg::JointState> joint_sub_;
+  DelayLine<Exposure> delay_line_;
+  std::mutex stop_mutex_;
+  std::condition_variable stop_changed_;
+  bool stopping_ = false;
+  std::thread render_thread_;
+};
+
+}  // namespace
+}  // namespace vigor::sim_camera
+
+int main(int argc, char** argv) {
+  return vigor::runtime::component_main<vigor::sim_camera::StereoSim,
+                                        vigor::sim_camera::StereoSimConfig>(
+      argc, argv, "stereo_sim",
+      "Simulated fixed stereo rig (paper §3): renders the part and the effector's control patches "
+      "in both cameras at one exposure time from robot/joint_state and publishes "
+      "camera/<left|right>/frame, /image and /info.");
+}
