@@ -155,6 +155,18 @@ class IbvsServo {
                  layout_.size(), config.goal_source == "taught" ? config.goal_file : "goal/*/points");
   }
 
+ public:
+  // The subscriptions go first: none of their callbacks may run into members being destroyed.
+  ~IbvsServo() {
+    command_sub_.reset();
+    for (auto& cam : cameras_) {
+      cam->points_sub.reset();
+      cam->goal_sub.reset();
+    }
+  }
+  IbvsServo(const IbvsServo&) = delete;
+  IbvsServo& operator=(const IbvsServo&) = delete;
+
  private:
   struct Camera {
     Camera(std::string n, const stereo::CameraCalibration& c)
@@ -375,7 +387,10 @@ class IbvsServo {
     for (std::size_t i = 0; i < cameras_.size(); ++i) {
       PointMap mean;
       for (const auto& set : teach_window_) {
-        for (const auto& [id, px] : set[i]) mean[id] += px / double(teach_window_.size());
+        for (const auto& [id, px] : set[i]) {
+          mean.try_emplace(id, Eigen::Vector2d::Zero()).first->second +=
+              px / double(teach_window_.size());
+        }
       }
       for (const auto& set : teach_window_) {
         for (const auto& [id, px] : set[i]) spread = std::max(spread, (px - mean[id]).norm());

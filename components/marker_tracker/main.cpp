@@ -102,13 +102,14 @@ class MarkerTracker {
     std::mutex mutex;
     std::unique_ptr<PatchTracker> tracker;
     std::unique_ptr<runtime::Publisher<msg::ImagePoints>> points_pub;
-    std::unique_ptr<runtime::Subscriber<msg::ImageFrame>> frame_sub;
-    cv::Mat gray;
+    cv::Mat frame, gray;
     uint64_t seq = 0, frames = 0, searches = 0, all_seen = 0;
     double ms_sum = 0;
     std::size_t visible = 0;
     std::string reason;
     bool tracking = false;
+    // Last: destroyed first, so that no callback runs into the members above.
+    std::unique_ptr<runtime::Subscriber<msg::ImageFrame>> frame_sub;
   };
 
   void on_frame(Camera& cam, const msg::ImageFrame& m, const runtime::SampleMeta& meta) {
@@ -122,7 +123,11 @@ class MarkerTracker {
     out.image_seq(m.seq());
     PatchObservation o;
     try {
-      cv::Mat image = msg_convert::view_of(m);
+      // Copied out of the loan first, and the loan checked right after: a search of the whole
+      // image can take longer than a frame period, and the camera reuses its slots.
+      msg_convert::view_of(m).copyTo(cam.frame);
+      if (!meta.still_valid()) throw std::invalid_argument("frame overwritten while copying it");
+      cv::Mat image = cam.frame;
       if (image.type() == CV_8UC3) {
         cv::cvtColor(image, cam.gray, cv::COLOR_RGB2GRAY);
         image = cam.gray;
@@ -134,12 +139,6 @@ class MarkerTracker {
     } catch (const std::invalid_argument& e) {
       o = {};
       o.reason = std::string("bad image: ") + e.what();
-    }
-    if (!meta.still_valid()) {
-      // The camera reused the frame's slot while we read it: nothing of it can be trusted.
-      o = {};
-      o.reason = "frame overwritten while reading it";
-      cam.tracker->reset();
     }
     for (std::size_t i = 0; i < cam.tracker->layout().size(); ++i) {
       msg::ImagePoint p;
@@ -158,12 +157,18 @@ class MarkerTracker {
     cam.searches += o.searched_whole_image ? 1 : 0;
     cam.all_seen += o.visible == cam.tracker->layout().size() ? 1 : 0;
     cam.ms_sum += (runtime::monotonic_ns() - t0) * 1e-6;
-    if (o.reason != cam.reason && !o.reason.empty()) {
-      spdlog::info("{}: {}", cam.name, o.reason);
+    // Logged when the state or the number of patches changes, not on every new figure.
+    const bool tracking = o.state == PatchTrackState::kTracking;
+    if (tracking != cam.tracking || o.visible != cam.visible) {
+      if (tracking && o.visible == cam.tracker->layout().size()) {
+        spdlog::info("{}: tracking all {} patches", cam.name, o.visible);
+      } else {
+        spdlog::warn("{}: {}", cam.name, o.reason.empty() ? "searching" : o.reason);
+      }
     }
     cam.visible = o.visible;
     cam.reason = o.reason;
-    cam.tracking = o.state == PatchTrackState::kTracking;
+    cam.tracking = tracking;
   }
 
   void report() {

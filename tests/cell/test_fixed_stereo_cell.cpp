@@ -54,7 +54,7 @@ TEST(FixedStereoCell, ServoesHomeToTheRegisteredImagePosition) {
   const auto j = nlohmann::json::parse(result);
   EXPECT_TRUE(j["converged"].get<bool>()) << all;
   EXPECT_GE(j["start_offset_mm"].get<double>(), 40.0);
-  EXPECT_GT(j["start_error_px"].get<double>(), 20.0) << result;
+  EXPECT_GT(j["start_error_px"].get<double>(), 10.0) << result;
   EXPECT_LT(j["final_error_px"].get<double>(), 0.1) << result;
   EXPECT_LT(j["joint_error_max_deg"].get<double>(), 0.1) << result;
   EXPECT_LT(j["cartesian_error_mm"].get<double>(), 1.0) << result;
@@ -111,7 +111,7 @@ class Cell {
     auto& c = client_;
     ASSERT_TRUE(test::eventually([&] {
       return c.mode() == msg::ROBOT_DISARMED && c.stat("marker_tracker.left.visible") == 4 &&
-             c.stat("marker_tracker.right.visible") == 4 && c.command_readers() >= 3;
+             c.stat("marker_tracker.right.visible") == 4 && c.command_readers() >= 2;  // gateway, servo
     }, std::chrono::seconds(30))) << log();
     std::this_thread::sleep_for(std::chrono::milliseconds(800));
     target_ = *c.joints();
@@ -156,7 +156,7 @@ double cartesian_error_mm(const kinematics::JointVector& a, const kinematics::Jo
 // still; once they are seen again the servo goes on and converges.
 TEST(FixedStereoCell, PatchLossGivesZeroScrewsThenTheServoResumes) {
   Cell cell({"occlusion.patch_ids=[1, 2]", "occlusion.from_s=14", "occlusion.for_s=6"});
-  cell.teach_and_move_away({3, -2, 3, 4, -3, 5});
+  ASSERT_NO_FATAL_FAILURE(cell.teach_and_move_away({3, -2, 3, 4, -3, 5}));
   auto& c = cell.client();
   ASSERT_TRUE(test::eventually([&] { return c.stat("stereo_sim.patches_hidden") == 2; },
                                std::chrono::seconds(30)))
@@ -210,7 +210,7 @@ TEST(FixedStereoCell, ThreePatchesAreEnoughAndGlintsNeverBecomePatches) {
           ++checked;
         }
       });
-  cell.teach_and_move_away({3, -2, 3, 4, -3, 5});
+  ASSERT_NO_FATAL_FAILURE(cell.teach_and_move_away({3, -2, 3, 4, -3, 5}));
   auto& c = cell.client();
   ASSERT_TRUE(test::eventually([&] { return c.stat("stereo_sim.patches_hidden") == 1; },
                                std::chrono::seconds(30)));

@@ -147,7 +147,7 @@ HomingResult home(sim_camera::RigView& view, const stereo::RigCalibration& calib
     for (std::size_t i = 0; i < cameras.size(); ++i) {
       const auto o = trackers[i].update(view.render(cameras[i], target), f * 40'000'000LL);
       for (const auto& p : o.points) {
-        if (p.valid) goal[i][p.id] += p.pixel / 10.0;
+        if (p.valid) goal[i].try_emplace(p.id, Eigen::Vector2d::Zero()).first->second += p.pixel / 10.0;
       }
     }
   }

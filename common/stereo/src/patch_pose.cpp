@@ -32,7 +32,8 @@ std::optional<PatchPose> fit_patch_pose(const PatchLayout& layout,
                                         const geometry::CameraModel& camera,
                                         const std::vector<std::size_t>& indices,
                                         const std::vector<Eigen::Vector2d>& pixels,
-                                        const std::optional<Eigen::Isometry3d>& guess) {
+                                        const std::optional<Eigen::Isometry3d>& guess,
+                                        bool refine) {
   if (indices.size() != pixels.size() || indices.size() < 3) return std::nullopt;
   if (!guess && indices.size() < 4) return std::nullopt;
   // Undistorted normalised coordinates: the camera model's distortion is not OpenCV's to invert.
@@ -57,7 +58,7 @@ std::optional<PatchPose> fit_patch_pose(const PatchLayout& layout,
       ok = cv::solvePnP(object, image, K, cv::noArray(), rvec, tvec, true, cv::SOLVEPNP_ITERATIVE);
     } else {
       ok = cv::solvePnP(object, image, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_SQPNP);
-      if (ok) cv::solvePnPRefineLM(object, image, K, cv::noArray(), rvec, tvec);
+      if (ok && refine) cv::solvePnPRefineLM(object, image, K, cv::noArray(), rvec, tvec);
     }
   } catch (const cv::Exception&) {
     return std::nullopt;

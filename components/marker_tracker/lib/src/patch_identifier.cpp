@@ -31,9 +31,14 @@ std::optional<Identification> identify_patches(const std::vector<Blob>& blobs_in
 
   std::vector<std::size_t> all(m);
   std::iota(all.begin(), all.end(), 0);
-  std::optional<Identification> best;
-  double runner_up = std::numeric_limits<double>::infinity();
-  // Every ordered choice of m candidates: permutations of every m-subset.
+  // Every ordered choice of m candidates (permutations of every m-subset) ranked by SQPnP's fit
+  // alone, then the best few refined by Levenberg-Marquardt and ranked again: refining all of
+  // them made a search of six blobs take 70 ms, longer than a frame.
+  struct Candidate {
+    double rms;
+    std::vector<std::size_t> blobs;
+  };
+  std::vector<Candidate> candidates;
   std::vector<bool> pick(order.size(), false);
   std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(m), true);
   std::vector<Eigen::Vector2d> pixels(m);
@@ -46,18 +51,32 @@ std::optional<Identification> identify_patches(const std::vector<Blob>& blobs_in
     std::sort(subset.begin(), subset.end());
     do {
       for (std::size_t k = 0; k < m; ++k) pixels[k] = blobs_in[subset[k]].centre;
-      const auto pose = fit_patch_pose(layout, camera, all, pixels, std::nullopt);
-      if (!pose) continue;
-      if (!best || pose->rms_px < best->pose.rms_px) {
-        if (best) runner_up = std::min(runner_up, best->pose.rms_px);
-        best = Identification{};
-        best->pose = *pose;
-        best->blob_of_patch.assign(subset.begin(), subset.end());
-      } else {
-        runner_up = std::min(runner_up, pose->rms_px);
-      }
+      const auto pose = fit_patch_pose(layout, camera, all, pixels, std::nullopt, false);
+      if (pose) candidates.push_back({pose->rms_px, subset});
     } while (std::next_permutation(subset.begin(), subset.end()));
   } while (std::prev_permutation(pick.begin(), pick.end()));
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.rms < b.rms; });
+  constexpr std::size_t kRefined = 8;
+  std::optional<Identification> best;
+  double runner_up = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (c >= kRefined) {
+      runner_up = std::min(runner_up, candidates[c].rms);  // an upper bound: not refined
+      break;
+    }
+    for (std::size_t k = 0; k < m; ++k) pixels[k] = blobs_in[candidates[c].blobs[k]].centre;
+    const auto pose = fit_patch_pose(layout, camera, all, pixels, std::nullopt);
+    if (!pose) continue;
+    if (!best || pose->rms_px < best->pose.rms_px) {
+      if (best) runner_up = std::min(runner_up, best->pose.rms_px);
+      best = Identification{};
+      best->pose = *pose;
+      best->blob_of_patch.assign(candidates[c].blobs.begin(), candidates[c].blobs.end());
+    } else {
+      runner_up = std::min(runner_up, pose->rms_px);
+    }
+  }
 
   if (!best || best->pose.rms_px > options.max_rms_px) {
     if (why) {

@@ -17,12 +17,13 @@ struct PatchPose {
 
 // The layout's pose in the camera from `pixels` of the patches `indices` (into the layout), at
 // least 3 (4 without `guess`: with 3 the pose is ambiguous). Levenberg-Marquardt from `guess`,
-// else SQPnP; nullopt if it fails or a patch lands behind the camera.
+// else SQPnP (then Levenberg-Marquardt when `refine`: SQPnP alone is enough to rank orderings); nullopt if it fails or a patch lands behind the camera.
 std::optional<PatchPose> fit_patch_pose(const stereo::PatchLayout& layout,
                                         const geometry::CameraModel& camera,
                                         const std::vector<std::size_t>& indices,
                                         const std::vector<Eigen::Vector2d>& pixels,
-                                        const std::optional<Eigen::Isometry3d>& guess);
+                                        const std::optional<Eigen::Isometry3d>& guess,
+                                        bool refine = true);
 
 // base_from_flange that best maps the layout's patches `indices` onto `points` (least squares,
 // Kabsch/Umeyama without scale), with the rms distance; nullopt with fewer than 3 points.
