@@ -243,7 +243,7 @@ int main(int argc, char** argv) {
   auto* stop = app.add_subcommand("stop", "Controlled stop of everything; latched until 'clear'");
   stop->add_option("--reason", o.text, "Why (kept in the robot's status)");
   auto* clear = app.add_subcommand("clear", "Clear the gateway's latched stop reason");
-  auto* teach = app.add_subcommand("teach", "Store the current tracked pose as the servo's target");
+  auto* teach = app.add_subcommand("teach", "Teach the servo its target: pose_servo stores the current tracked pose, ibvs_servo the patches' current image position");
   auto* jog_joint =
       app.add_subcommand("jog-joint", "Jog in joint space while the command repeats (deadman)");
   jog_joint->add_option("velocities", o.values, "6 joint velocities, rad/s")

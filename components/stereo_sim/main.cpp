@@ -30,6 +30,7 @@ struct StereoSimConfig {
   std::string joint_state_topic;
   double rate_hz = 0, latency_ms = 0, joint_state_timeout_ms = 0;
   std::vector<double> hidden_patches;
+  bool prerender = false;
   double hidden_from_s = 0, hidden_for_s = 0;
 
   void declare(runtime::Parameters& p) {
@@ -43,6 +44,10 @@ struct StereoSimConfig {
     p.declare("joint_state_timeout_ms", joint_state_timeout_ms, 500.0,
               "a joint state older than this is reported stale (WARNING; frames go on)",
               {1.0, 60000.0});
+    p.declare("prerender", prerender, false,
+              "render each camera once, at the first joint state, and publish those images at "
+              "rate_hz with fresh stamps (loop-rate measurements above what rendering two "
+              "cameras allows; the robot must stand still)");
     p.declare("occlusion.patch_ids", hidden_patches, {},
               "patches hidden from both cameras for a while (a cable in the way; empty: none)", 0,
               {1, 64});
@@ -175,9 +180,14 @@ class StereoSim {
     e.stamp_ns = runtime::now_ns();  // one exposure time for the pair
     const auto exposed = Clock::now();
     const auto hidden = hidden_now(exposed);
-    for (std::size_t i = 0; i < view_.camera_count(); ++i) {
-      cv::Mat image = view_.render(i, *q, hidden);
-      e.images.push_back(image.isContinuous() ? image : image.clone());
+    if (config_.prerender && !prerendered_.empty()) {
+      e.images = prerendered_;  // shared pixels: the publisher only reads them
+    } else {
+      for (std::size_t i = 0; i < view_.camera_count(); ++i) {
+        cv::Mat image = view_.render(i, *q, hidden);
+        e.images.push_back(image.isContinuous() ? image : image.clone());
+      }
+      if (config_.prerender) prerendered_ = e.images;
     }
     const double render_ms =
         std::chrono::duration<double, std::milli>(Clock::now() - exposed).count();
@@ -229,6 +239,7 @@ class StereoSim {
   const Clock::duration period_, latency_;
   std::vector<std::unique_ptr<camera_publisher::CameraPublisher>> cameras_;
   std::optional<Clock::time_point> first_exposure_;  // render thread only
+  std::vector<cv::Mat> prerendered_;                 // render thread only
 
   std::mutex joints_mutex_;
   std::optional<kinematics::JointVector> latest_;

@@ -48,6 +48,19 @@ const std::set<std::string> kRunAsWritten = {
     "build/bin/vigor op stop --reason \"inspection\"; build/bin/vigor op clear",
     "build/bin/vigor topic hz tracker/pose -n 3",
     "kill $cell; wait $cell",
+    // docs/fixed-stereo.md: the cell driven by hand, and its demo
+    "export VIGOR_RUN_DIR=build/run/stereo && mkdir -p $VIGOR_RUN_DIR",
+    "build/bin/vigor launch deploy/cell-fixed-stereo.yaml & cell=$!",
+    "build/bin/vigor op wait --component marker_tracker --stat left.visible --at-least 4 "
+    "--timeout 60",
+    "build/bin/vigor calibrate-rig --patches deploy/models/effector_patches.yaml --poses 8 -o "
+    "$VIGOR_RUN_DIR/rig.yaml",
+    "build/bin/vigor op teach --target ibvs_servo",
+    "build/bin/vigor op move-to 0.05 -0.40 -1.87 0.08 -0.83 0.10",
+    "build/bin/vigor op wait --component ibvs_servo --stat converged --timeout 60",
+    "mkdir -p build/run/stereo-1",
+    "VIGOR_RUN_DIR=build/run/stereo-1 build/bin/vigor launch deploy/cell-fixed-stereo.yaml "
+    "deploy/demo-fixed-stereo.yaml",
     // docs/launch.md
     "VIGOR_RUN_DIR=build/run/launch-example vigor launch --summary --show eye_in_hand_demo "
     "--log-dir build/run/launch-example deploy/cell-eye-in-hand.yaml deploy/demo-eye-in-hand.yaml",

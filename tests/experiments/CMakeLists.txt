@@ -68,3 +68,5 @@ add_dependencies(vigor_test_crash_recovery vigor_experiment)
 # law and the gateway's screw mapping in one process.
 target_link_libraries(vigor_experiment PRIVATE vigor_sim_camera vigor_marker_tracker
   vigor_ibvs_servo vigor_robot_gateway vigor_stereo)
+target_link_libraries(vigor_experiment PRIVATE vigor_operator_tool)
+add_dependencies(vigor_experiment stereo_sim marker_tracker ibvs_servo)

@@ -122,10 +122,11 @@ struct HomingResult {
 
 // One homing: registers the image position at `target` (mean of 10 frames, as TEACH does),
 // starts at `start`, servos at 25 Hz with a one-frame delay until the servo's own error has
-// stayed below converged_px for 10 frames (or max_frames).
+// stayed below converged_px for 10 frames (or max_frames), then holds `hold_frames` more, as an
+// armed servo goes on doing, before it is judged.
 HomingResult home(sim_camera::RigView& view, const stereo::RigCalibration& calibration,
                   const std::vector<std::size_t>& cameras, const JointVector& target,
-                  const JointVector& start, int max_frames) {
+                  const JointVector& start, int max_frames, int hold_frames) {
   const auto arm = kinematics::rx90_model();
   const robot_gateway::ScrewMapper mapper(arm, Eigen::Isometry3d::Identity(), 0.05, 0.05);
   std::vector<geometry::CameraModel> models;
@@ -156,9 +157,9 @@ HomingResult home(sim_camera::RigView& view, const stereo::RigCalibration& calib
   JointVector q = start, qdot = JointVector::Zero();
   std::optional<Eigen::Isometry3d> last_flange;
   HomingResult r;
-  int converged_frames = 0;
+  int converged_frames = 0, held = 0;
   const double dt = 0.04;
-  for (int f = 0; f < max_frames; ++f) {
+  for (int f = 0; f < max_frames + hold_frames; ++f) {
     std::vector<ibvs_servo::CameraPatches> seen;
     std::vector<ibvs_servo::CameraFeatures> features;
     for (std::size_t i = 0; i < cameras.size(); ++i) {
@@ -184,12 +185,14 @@ HomingResult home(sim_camera::RigView& view, const stereo::RigCalibration& calib
     const auto cmd = ibvs_servo::compute_ibvs_command(features, points.in_base, gains);
     qdot = cmd.refusal.empty() ? mapper.joints_from_spatial_twist(q, cmd.screw).qdot
                                : JointVector::Zero();
+    if (r.converged) {
+      if (++held >= hold_frames) break;
+      continue;
+    }
+    if (f >= max_frames) break;
     r.frames = f + 1;
     converged_frames = cmd.refusal.empty() && cmd.converged ? converged_frames + 1 : 0;
-    if (converged_frames >= 10) {
-      r.converged = true;
-      break;
-    }
+    if (converged_frames >= 10) r.converged = true;
   }
   // Judged by the truth: the registered pose's true projection, and its joints.
   double sum2 = 0;
@@ -232,13 +235,14 @@ json homing_lines(const ExperimentOptions& o, const std::string& experiment,
   const int runs = o.runs > 0 ? o.runs : 10;
   const auto from = starts(runs, o.seed, o.parameter("start_spread_deg"));
   const int max_frames = static_cast<int>(o.parameter("max_frames"));
+  const int hold_frames = static_cast<int>(o.parameter("hold_s") * 25);
   json lines = json::array();
   for (const auto& cameras : camera_sets) {
     double image2 = 0, joint2 = 0, cart2 = 0, seconds = 0, joint_max = 0;
     int converged = 0;
     for (int i = 0; i < runs; ++i) {
       const HomingResult r = home(view, calibration, cameras, registered_joints(),
-                                  from[static_cast<std::size_t>(i)], max_frames);
+                                  from[static_cast<std::size_t>(i)], max_frames, hold_frames);
       converged += r.converged ? 1 : 0;
       image2 += r.image_rms_px * r.image_rms_px;
       joint2 += r.joint_rms_deg * r.joint_rms_deg;
@@ -254,7 +258,7 @@ json homing_lines(const ExperimentOptions& o, const std::string& experiment,
                      {"joint_rms_deg", std::sqrt(joint2 / runs)},
                      {"joint_max_deg", joint_max},
                      {"cartesian_rms_mm", std::sqrt(cart2 / runs)},
-                     {"mean_time_s", seconds / runs},
+                     {"mean_time_to_converge_s", seconds / runs},
                      {"rig", rig_json(config, view)},
                      {"parameters", o.parameters_json()},
                      {"seed", o.seed}});
@@ -270,6 +274,7 @@ const Parameters kRigParameters = {
 Parameters with_homing(Parameters p) {
   p["start_spread_deg"] = {4, "starts: each joint off the registered pose by up to this, deg"};
   p["max_frames"] = {600, "a homing that has not converged after this many frames (25 Hz) fails"};
+  p["hold_s"] = {2, "after converging the servo goes on this long before the errors are judged"};
   return p;
 }
 
