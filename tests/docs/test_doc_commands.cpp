@@ -102,6 +102,9 @@ const std::map<std::string, std::string> kHelpInstead = {
      "500 kills 3-6 s apart and 20 launcher restarts: about 45 minutes (its short form is "
      "tests/experiments/test_crash_recovery)"},
     {"build/bin/vigor_experiment control_jitter --json", "two cases of 60 s each: over 2 minutes"},
+    {"build/bin/vigor_experiment fixed_loop_rate --json",
+     "three rates of 20 s each with five processes started for each: over a minute, and its "
+     "figures depend on the load"},
     {"VIGOR_RUN_DIR=build/run/soak build/bin/vigor launch deploy/cell-eye-in-hand.yaml "
      "deploy/soak-eye-in-hand.yaml",
      "holds the armed cell for 10 minutes"},
