@@ -1,4 +1,4 @@
-vigor_add_library(vigor_runtime_parameters SOURCES src/parameters.cpp DEPS yaml-cpp)
+vigor_add_library(vigor_runtime_parameters SOURCES src/parameters.cpp src/atomic_file.cpp DEPS yaml-cpp)
 
 vigor_add_library(vigor_runtime
   SOURCES src/logging.cpp src/stop_signal.cpp src/qos.cpp src/participant.cpp src/health.cpp

@@ -23,6 +23,7 @@
 #include "vigor/runtime/time.hpp"
 #include "vigor/stereo/calibration_solver.hpp"
 #include "vigor/stereo/patch_layout.hpp"
+#include "vigor/stereo/rig_calibration.hpp"
 
 using namespace vigor;
 using operator_tool::wait_until;
@@ -110,14 +111,7 @@ int main(int argc, char** argv) {
 
   try {
     const stereo::PatchLayout layout = stereo::load_patch_layout(patches_file);
-    std::vector<std::string> names;
-    for (std::size_t start = 0; start <= cameras_arg.size();) {
-      const auto end = cameras_arg.find(',', start);
-      const std::string part = cameras_arg.substr(start, end == std::string::npos ? end : end - start);
-      if (!part.empty()) names.push_back(part);
-      if (end == std::string::npos) break;
-      start = end + 1;
-    }
+    const std::vector<std::string> names = stereo::camera_names(cameras_arg);
     runtime::Participant participant(
         runtime::ParticipantOptions{"vigor_calibrate_rig", domain, dds_profiles, "vigor_participant"});
     operator_tool::CellClient cell(participant, "vigor_calibrate_rig");

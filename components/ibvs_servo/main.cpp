@@ -84,18 +84,6 @@ struct IbvsServoConfig {
   }
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t end = s.find(',', start);
-    const std::string part = s.substr(start, end == std::string::npos ? end : end - start);
-    if (!part.empty()) out.push_back(part);
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
 
 using PointMap = std::map<std::uint32_t, Eigen::Vector2d>;
 
@@ -113,7 +101,7 @@ class IbvsServo {
         layout_(load_layout(config)),
         screw_pub_(ctx.participant(), config.screw_topic, runtime::QosKind::kCommand,
                    std::chrono::milliseconds(static_cast<int>(config.screw_deadline_ms))),
-        pairer_(split(config.camera_names).size(),
+        pairer_(stereo::camera_names(config.camera_names).size(),
                 static_cast<std::int64_t>(config.pair_tolerance_ms * 1e6),
                 static_cast<std::int64_t>(config.pair_wait_ms * 1e6)) {
     if (config.calibration_file.empty()) throw runtime::ConfigError("calibration_file: required");
@@ -121,7 +109,7 @@ class IbvsServo {
     calibration_hash_ = pose_servo::file_hash(config.calibration_file);
     gains_ = config.gains;
     gains_.min_points = static_cast<std::size_t>(config.min_patches);
-    for (const auto& name : split(config.camera_names)) {
+    for (const auto& name : stereo::camera_names(config.camera_names)) {
       const stereo::CameraCalibration* c = rig.find(name);
       if (!c) {
         throw runtime::ConfigError("cameras: '" + name + "' is not in " + config.calibration_file);

@@ -48,18 +48,6 @@ struct MarkerTrackerConfig {
   }
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t end = s.find(',', start);
-    const std::string part = s.substr(start, end == std::string::npos ? end : end - start);
-    if (!part.empty()) out.push_back(part);
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
 
 class MarkerTracker {
  public:
@@ -70,7 +58,7 @@ class MarkerTracker {
     const stereo::PatchLayout layout = stereo::load_patch_layout(config.patches_file);
     PatchTrackerOptions options = config.tracker;
     options.min_tracked = static_cast<std::size_t>(config.min_tracked);
-    const auto names = split(config.camera_names);
+    const auto names = stereo::camera_names(config.camera_names);
     if (names.empty()) throw runtime::ConfigError("cameras: no camera named");
     for (const auto& name : names) {
       const stereo::CameraCalibration* c = rig.find(name);

@@ -195,7 +195,20 @@ int send(runtime::Participant& p, msg::OperatorAction action, const Options& o,
                   p.domain_id());
     return 1;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let every reader match
+  // Every reader must match before the command goes out (volatile: a reader matched later never
+  // gets it), and a running cell's readers match one by one as discovery proceeds: wait until no
+  // new one has matched for 500 ms. 200 ms after the first match lost a TEACH to ibvs_servo when
+  // the gateway matched first.
+  int seen = pub.matched();
+  auto quiet_since = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - quiet_since < std::chrono::milliseconds(500) &&
+         std::chrono::steady_clock::now() < until + std::chrono::seconds(5)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (pub.matched() != seen) {
+      seen = pub.matched();
+      quiet_since = std::chrono::steady_clock::now();
+    }
+  }
   msg::OperatorCommand c;
   c.target(o.target);
   c.action(action);
@@ -213,7 +226,9 @@ int send(runtime::Participant& p, msg::OperatorAction action, const Options& o,
     if (repeat_for_s <= 0) break;
   } while (!runtime::StopSignal::wait_for(std::chrono::nanoseconds(int64_t(1e9 / o.rate_hz))) &&
            std::chrono::steady_clock::now() < end);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // reliable delivery completes
+  // The DATA went out at once; this lets a lost one be repaired before the process ends
+  // (waiting for every acknowledgment takes up to the 3 s heartbeat period).
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   return 0;
 }
 

@@ -32,7 +32,7 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(std::clamp(p * (v.size() - 1), 0.0, double(v.size() - 1)))];
 }
 
-json run_rate(double camera_hz, double duration_s, int domain) {
+json run_rate(double camera_hz, double duration_s, int domain, unsigned seed) {
   const std::string d = source_path("deploy");
   const std::string dom = std::to_string(domain), port = std::to_string(32000 + domain);
   std::vector<std::unique_ptr<ChildProcess>> processes;
@@ -53,7 +53,8 @@ json run_rate(double camera_hz, double duration_s, int domain) {
          "screw.frame_id=base"});
   start({test::bin("stereo_sim"), "--domain", dom, "--config", d + "/config/fixed-stereo-cell.yaml",
          "--set", "model_file=" + d + "/models/ship_part.obj", "--set", patches, "--set",
-         "prerender=true", "--set", "rate_hz=" + std::to_string(camera_hz)});
+         "prerender=true", "--set", "rate_hz=" + std::to_string(camera_hz), "--set",
+         "render.seed=" + std::to_string(seed)});
   start({test::bin("marker_tracker"), "--domain", dom, "--set", calibration, "--set", patches});
   start({test::bin("ibvs_servo"), "--domain", dom, "--set", calibration, "--set", patches, "--set",
          "goal.file=/tmp/vigor_loop_rate_goal_" + dom + ".yaml"});
@@ -119,7 +120,8 @@ json fixed_loop_rate(const ExperimentOptions& o) {
   const int domain = test::domain_id();
   json lines = json::array();
   for (double hz : {25.0, 50.0, 100.0}) {
-    json line = run_rate(hz, o.parameter("duration_s"), domain);
+    const double s = o.parameter("seed");
+    json line = run_rate(hz, o.parameter("duration_s"), domain, s > 0 ? unsigned(s) : o.seed);
     line["parameters"] = o.parameters_json();
     lines.push_back(line);
   }
@@ -131,7 +133,8 @@ const Registration registration{
     {"the fixed-stereo loop's rate and image -> screw latency at 25, 50 and 100 Hz cameras "
      "(processes; pre-rendered frames)",
      fixed_loop_rate,
-     {{"duration_s", {20, "seconds measured at each camera rate"}}}}};
+     {{"duration_s", {20, "seconds measured at each camera rate"}},
+      {"seed", {0, "seed of the rendered sensor noise (0: --seed)"}}}}};
 
 }  // namespace
 }  // namespace vigor::experiments

@@ -29,6 +29,12 @@ using nlohmann::json;
 
 constexpr double kDeg = M_PI / 180;
 
+// --set seed=N (or --seed N): the sensor noise and the starts.
+unsigned seed_of(const ExperimentOptions& o) {
+  const double s = o.parameter("seed");
+  return s > 0 ? static_cast<unsigned>(s) : o.seed;
+}
+
 sim_camera::RigViewConfig rig_config(const ExperimentOptions& o) {
   sim_camera::RigViewConfig c;
   runtime::Parameters p("fixed stereo experiment");
@@ -36,7 +42,7 @@ sim_camera::RigViewConfig rig_config(const ExperimentOptions& o) {
   p.load_file(source_path("deploy/config/fixed-stereo-cell.yaml"));
   p.set_override(("model_file=" + source_path("deploy/models/ship_part.obj")).c_str());
   p.set_override(("patches_file=" + source_path("deploy/models/effector_patches.yaml")).c_str());
-  p.set_override(("render.seed=" + std::to_string(o.seed)).c_str());
+  p.set_override(("render.seed=" + std::to_string(seed_of(o))).c_str());
   p.set_override(("render.noise_sigma=" + std::to_string(o.parameter("noise_sigma"))).c_str());
   p.set_override(("render.blur_sigma=" + std::to_string(o.parameter("blur_sigma"))).c_str());
   return c;
@@ -108,7 +114,7 @@ json marker_precision(const ExperimentOptions& o) {
                      {"bias_px", std::sqrt(bias2 / static_cast<double>(m))},
                      {"bias_max_px", bias_max},
                      {"rig", rig_json(config, view)},
-                     {"seed", o.seed}});
+                     {"seed", seed_of(o)}});
   }
   return lines;
 }
@@ -233,7 +239,7 @@ json homing_lines(const ExperimentOptions& o, const std::string& experiment,
   const auto calibration =
       stereo::load_rig_calibration(source_path("deploy/config/fixed-stereo-rig-calibration.yaml"));
   const int runs = o.runs > 0 ? o.runs : 10;
-  const auto from = starts(runs, o.seed, o.parameter("start_spread_deg"));
+  const auto from = starts(runs, seed_of(o), o.parameter("start_spread_deg"));
   const int max_frames = static_cast<int>(o.parameter("max_frames"));
   const int hold_frames = static_cast<int>(o.parameter("hold_s") * 25);
   json lines = json::array();
@@ -261,12 +267,13 @@ json homing_lines(const ExperimentOptions& o, const std::string& experiment,
                      {"mean_time_to_converge_s", seconds / runs},
                      {"rig", rig_json(config, view)},
                      {"parameters", o.parameters_json()},
-                     {"seed", o.seed}});
+                     {"seed", seed_of(o)}});
   }
   return lines;
 }
 
 const Parameters kRigParameters = {
+    {"seed", {0, "seed of the sensor noise and of the starts (0: --seed)"}},
     {"noise_sigma", {2, "sensor noise, grey levels"}},
     {"blur_sigma", {0, "defocus blur, px"}},
 };

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "vigor/geometry/se3.hpp"
+#include "vigor/runtime/atomic_file.hpp"
 #include "vigor/runtime/parameters.hpp"
 
 namespace vigor::stereo {
@@ -88,22 +89,41 @@ struct CameraKeys {
 
 }  // namespace
 
-RigCalibration load_rig_calibration(const std::string& path) {
-  // The camera names first (the keys of `cameras`), then every camera's keys through Parameters.
+std::vector<std::string> camera_names(const std::string& comma_separated) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= comma_separated.size()) {
+    const std::size_t end = comma_separated.find(',', start);
+    const std::string part =
+        comma_separated.substr(start, end == std::string::npos ? end : end - start);
+    if (!part.empty()) out.push_back(part);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+std::vector<std::string> camera_names_in_file(const std::string& path, const std::string& key) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw std::runtime_error(path + ": cannot read the rig calibration");
+    throw std::runtime_error(path + ": cannot read the file");
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  const YAML::Node cameras = root["cameras"];
+  const YAML::Node cameras = root[key];
   if (!cameras || !cameras.IsMap() || cameras.size() == 0) {
-    throw std::runtime_error(path + ": cameras: expected a map of camera names");
+    throw std::runtime_error(path + ": " + key + ": expected a map of camera names");
   }
   std::vector<std::string> names;
   for (const auto& entry : cameras) names.push_back(entry.first.as<std::string>());
+  return names;
+}
+
+RigCalibration load_rig_calibration(const std::string& path) {
+  // The camera names first (the keys of `cameras`), then every camera's keys through Parameters.
+  const std::vector<std::string> names = camera_names_in_file(path, "cameras");
   runtime::Parameters p("rig calibration " + path);
   std::vector<CameraKeys> keys(names.size());
   for (std::size_t i = 0; i < names.size(); ++i) keys[i].declare(p, "cameras." + names[i] + ".");
@@ -153,17 +173,7 @@ void save_rig_calibration(const std::string& path, const RigCalibration& rig,
     out << YAML::EndMap << YAML::EndMap;
   }
   out << YAML::EndMap << YAML::EndMap;
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error(tmp + ": cannot write the rig calibration");
-    f << out.c_str() << "\n";
-    f.flush();
-    if (!f) throw std::runtime_error(tmp + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(path + ": cannot replace the rig calibration");
-  }
+  runtime::write_file_atomically(path, std::string(out.c_str()) + "\n", "the rig calibration");
 }
 
 }  // namespace vigor::stereo

@@ -1,7 +1,5 @@
 #include "vigor/ibvs_servo/image_goal.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -10,25 +8,14 @@
 #include <stdexcept>
 #include <vector>
 
+#include "vigor/runtime/atomic_file.hpp"
 #include "vigor/runtime/parameters.hpp"
+#include "vigor/stereo/rig_calibration.hpp"
 
 namespace vigor::ibvs_servo {
 
 ImageGoal load_image_goal(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(path + ": cannot read the image goal");
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  const YAML::Node cameras = root["cameras"];
-  if (!cameras || !cameras.IsMap() || cameras.size() == 0) {
-    throw std::runtime_error(path + ": cameras: expected a map of camera names");
-  }
-  std::vector<std::string> names;
-  for (const auto& entry : cameras) names.push_back(entry.first.as<std::string>());
+  const std::vector<std::string> names = stereo::camera_names_in_file(path, "cameras");
   runtime::Parameters p("image goal " + path);
   std::vector<std::vector<double>> ids(names.size()), pixels(names.size());
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -93,22 +80,7 @@ void save_image_goal(const std::string& path, const ImageGoal& goal) {
   out << YAML::Key << "calibration_hash" << YAML::Value << goal.calibration_hash;
   out << YAML::Key << "taught_at_ns" << YAML::Value << goal.taught_at_ns;
   out << YAML::EndMap;
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error(tmp + ": cannot write the image goal");
-    f << out.c_str() << "\n";
-    f.flush();
-    if (!f) throw std::runtime_error(tmp + ": write failed");
-  }
-  const int fd = ::open(tmp.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(path + ": cannot replace the image goal");
-  }
+  runtime::write_file_atomically(path, std::string(out.c_str()) + "\n", "the image goal");
 }
 
 }  // namespace vigor::ibvs_servo

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "vigor/geometry/se3.hpp"
+#include "vigor/runtime/atomic_file.hpp"
 
 namespace vigor::pose_servo {
 
@@ -51,22 +52,7 @@ void save_target(const std::string& path, const TaughtTarget& target) {
       << target.dependencies.camera_from_flange;
   out << YAML::EndMap;
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error(tmp + ": cannot write the target");
-    f << out.c_str() << "\n";
-    f.flush();
-    if (!f) throw std::runtime_error(tmp + ": write failed");
-  }
-  const int fd = ::open(tmp.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(path + ": cannot replace the target file");
-  }
+  runtime::write_file_atomically(path, std::string(out.c_str()) + "\n", "the target");
 }
 
 namespace {

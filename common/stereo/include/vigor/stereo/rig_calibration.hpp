@@ -54,4 +54,12 @@ RigCalibration load_rig_calibration(const std::string& path);
 void save_rig_calibration(const std::string& path, const RigCalibration& rig,
                           const std::string& comment);
 
+// "left,right" -> {"left", "right"} (empty entries dropped): the cameras a process is given.
+std::vector<std::string> camera_names(const std::string& comma_separated);
+
+// The names under `key` of a YAML file whose `key` is a map of cameras (the rig calibration, the
+// image goal). Throws std::runtime_error "<file>:<line>: ..." when it cannot be read or `key` is
+// not a non-empty map.
+std::vector<std::string> camera_names_in_file(const std::string& path, const std::string& key);
+
 }  // namespace vigor::stereo
