@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
         ++identified[c];
         ++seen_in;
         for (std::size_t i = 0; i < layout.size(); ++i) {
-          sightings[c].push_back({base_from_flange * layout.positions[i], sum[i] / good});
+          sightings[c].push_back({base_from_flange * layout.positions[i], sum[i] / good, k});
         }
       }
       spdlog::info("pose {}/{}: patches identified in {} of {} cameras", k + 1, poses, seen_in,

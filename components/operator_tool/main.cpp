@@ -226,9 +226,13 @@ int send(runtime::Participant& p, msg::OperatorAction action, const Options& o,
     if (repeat_for_s <= 0) break;
   } while (!runtime::StopSignal::wait_for(std::chrono::nanoseconds(int64_t(1e9 / o.rate_hz))) &&
            std::chrono::steady_clock::now() < end);
-  // The DATA went out at once; this lets a lost one be repaired before the process ends
-  // (waiting for every acknowledgment takes up to the 3 s heartbeat period).
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // A reader this writer matched may not have matched the writer yet: it drops the sample and
+  // asks for it again after the next heartbeat (100 ms for commands). Exiting before that loses
+  // the command, as a sleep of 200 ms did for a TEACH.
+  if (!pub.wait_for_acknowledgments(std::chrono::seconds(3))) {
+    spdlog::error("the command was not acknowledged by every component within 3 s");
+    return 1;
+  }
   return 0;
 }
 

@@ -81,6 +81,9 @@ const std::set<std::string> kRunAsWritten = {
     "build/bin/vigor_bench_record --json --duration 20",
     "build/bin/vigor plot build/run/demo-1/demo.mcap --out plots",
     "build/bin/vigor_bench_crc32",
+    "build/bin/vigor_experiment fixed_marker_precision --json",
+    "build/bin/vigor_experiment fixed_repeatability --json",
+    "build/bin/vigor_experiment fixed_stereo_vs_mono --json",
     // components/plot_tool/README.md
     "vigor plot build/run/demo-*/demo.mcap --out build/run/plots --log-error",
 };

@@ -48,7 +48,9 @@ std::vector<PatchCorrespondence> sightings(sim_camera::RigView& view, std::size_
   loose.max_rms_px = 30;  // the nominal lens and a guessed pose: only the ordering matters
   loose.ambiguity_ratio = 1.5;
   std::vector<PatchCorrespondence> out;
+  int sighting = 0;
   for (const auto& q : poses) {
+    ++sighting;
     const cv::Mat image = view.render(camera, q);
     const auto blobs =
         marker_tracker::detect_blobs(image, cv::Rect(0, 0, image.cols, image.rows), {});
@@ -56,7 +58,7 @@ std::vector<PatchCorrespondence> sightings(sim_camera::RigView& view, std::size_
     if (!id) continue;
     for (std::size_t k = 0; k < view.patches().size(); ++k) {
       out.push_back({arm.base_from_flange(q) * view.patches().positions[k],
-                     blobs[static_cast<std::size_t>(id->blob_of_patch[k])].centre});
+                     blobs[static_cast<std::size_t>(id->blob_of_patch[k])].centre, sighting});
     }
   }
   return out;
@@ -93,11 +95,13 @@ TEST(RigCalibration, AMisidentifiedPoseIsLeftOut) {
   auto view = sim_camera::RigView::from_config(rig_config({"render.noise_sigma=2"}));
   auto points = sightings(view, 0, calibration_poses(16, 9));
   ASSERT_GE(points.size(), 40u);
-  // One pose's patches 1 and 2 swapped, as a wrong identification would.
+  // One pose's patches 1 and 2 swapped, as a wrong identification would: the whole sighting
+  // (its four patches) is left out.
   std::swap(points[8].pixel, points[9].pixel);
+  ASSERT_EQ(points[8].sighting, points[11].sighting);
   const auto& k = view.camera(0).intrinsics;
   const CameraCalibration cal = calibrate_fixed_camera("left", k.width, k.height, points);
-  EXPECT_EQ(cal.rejected, 2);
+  EXPECT_EQ(cal.rejected, 4);
   EXPECT_LT(cal.residual_rms_px, 0.1);
   EXPECT_LT(std::abs(cal.intrinsics.fx - k.fx), 4 * cal.std_focal.x());
 }

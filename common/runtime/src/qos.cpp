@@ -81,6 +81,13 @@ DataWriterQos writer_qos(QosKind kind, std::chrono::milliseconds deadline) {
     // the network.
     q.publish_mode().kind = ASYNCHRONOUS_PUBLISH_MODE;
   }
+  if (kind == QosKind::kEvent) {
+    // A command sent by a short-lived program (vigor op) reaches a reader that matched the writer
+    // but not yet been matched by it only through a repair, which the reader asks for after a
+    // heartbeat: every 100 ms instead of Fast DDS's 3 s, so that the sender can wait for the
+    // acknowledgments before it exits (test_doc_commands lost a TEACH this way).
+    q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100000000);
+  }
   return q;
 }
 

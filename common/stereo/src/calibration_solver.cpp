@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "vigor/geometry/se3.hpp"
@@ -145,9 +146,14 @@ CameraCalibration calibrate_fixed_camera(const std::string& name, int width, int
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
                      sorted.end());
     const double limit = std::max(0.5, 8.0 * sorted[sorted.size() / 2]);
+    // A sighting goes as a whole when one of its patches is off: its ordering was wrong.
+    std::set<int> bad_sightings;
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      if (errors[i] > limit && kept[i].sighting >= 0) bad_sightings.insert(kept[i].sighting);
+    }
     std::vector<PatchCorrespondence> inliers;
     for (std::size_t i = 0; i < kept.size(); ++i) {
-      if (errors[i] <= limit) inliers.push_back(kept[i]);
+      if (errors[i] <= limit && !bad_sightings.count(kept[i].sighting)) inliers.push_back(kept[i]);
     }
     if (inliers.size() == kept.size()) break;
     rejected += static_cast<int>(kept.size() - inliers.size());

@@ -52,6 +52,16 @@ class Publisher {
     writer_->get_publication_matched_status(status);
     return status.current_count;
   }
+  // Reliable writers: true once every matched reader acknowledged what was written, false on
+  // timeout (a reader learns of a writer it has not matched yet from a heartbeat, and only then
+  // asks for what it missed).
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    const auto ms = timeout.count();
+    const eprosima::fastrtps::Duration_t t(static_cast<int32_t>(ms / 1000),
+                                           static_cast<uint32_t>((ms % 1000) * 1000000));
+    return writer_->wait_for_acknowledgments(t) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
   const std::string& topic_name() const { return topic_name_; }
   eprosima::fastdds::dds::DataWriter* dds() const { return writer_; }
 

@@ -22,6 +22,7 @@ namespace vigor::stereo {
 struct PatchCorrespondence {
   Eigen::Vector3d point_in_base;
   Eigen::Vector2d pixel;
+  int sighting = -1;  // the image (pose) it was seen in: a mis-identification spoils them all
 };
 
 // Throws std::invalid_argument with fewer than 12 correspondences or points that do not fill a
