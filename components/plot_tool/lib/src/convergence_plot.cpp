@@ -122,13 +122,16 @@ PlotResult plot_convergence(const Recording& r, const PlotOptions& options) {
       .x_label("time since the start of the recording (s)");
   translation.log_y(options.log_error);
   rotation.log_y(options.log_error);
-  if (reference) {
+  // A target file beside a recording without tracked poses (the fixed-stereo cell's run folder
+  // also holds the eye-in-hand one's target) has nothing to be compared with.
+  const CartesianError e =
+      reference ? cartesian_error(r, *reference) : CartesianError{};
+  if (reference && !e.t.empty()) {
     const std::string against =
         options.target ? "vs taught target" + (options.target_origin.empty()
                                                    ? std::string()
                                                    : " (" + options.target_origin + ")")
                        : "vs the last tracked pose";
-    const CartesianError e = cartesian_error(r, *reference);
     translation.add(Series{"tracked pose " + against, e.t, e.mm, palette(0)});
     rotation.add(Series{"tracked pose " + against, e.t, e.deg, palette(0)});
     const Extent mm = extent(e.t, e.mm, w.from, w.to);
