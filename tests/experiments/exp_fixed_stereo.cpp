@@ -45,6 +45,10 @@ sim_camera::RigViewConfig rig_config(const ExperimentOptions& o) {
   p.set_override(("render.seed=" + std::to_string(seed_of(o))).c_str());
   p.set_override(("render.noise_sigma=" + std::to_string(o.parameter("noise_sigma"))).c_str());
   p.set_override(("render.blur_sigma=" + std::to_string(o.parameter("blur_sigma"))).c_str());
+  // The rig moved after its calibration (paper §4 moves the rig): the truth turns, the
+  // calibration the servo uses stays.
+  const double moved = o.parameters.count("rig_moved_deg") ? o.parameter("rig_moved_deg") : 0.0;
+  p.set_override(("rig.azimuth_deg=" + std::to_string(c.rig.azimuth_deg + moved)).c_str());
   return c;
 }
 
@@ -282,6 +286,9 @@ Parameters with_homing(Parameters p) {
   p["start_spread_deg"] = {4, "starts: each joint off the registered pose by up to this, deg"};
   p["max_frames"] = {600, "a homing that has not converged after this many frames (25 Hz) fails"};
   p["hold_s"] = {2, "after converging the servo goes on this long before the errors are judged"};
+  p["rig_moved_deg"] = {0,
+                        "the rig turned about the vertical through its fixation point by this "
+                        "after it was calibrated (the servo keeps the old calibration), deg"};
   return p;
 }
 
