@@ -88,6 +88,8 @@ int main(int argc, char** argv) {
     if (!wait_until("move-to started", 5, [&] { return cell.mode() == msg::ROBOT_MOVING; })) return 1;
     if (!wait_until("move-to finished", 60, [&] { return cell.mode() == msg::ROBOT_DISARMED; })) return 1;
     if (!wait_until("the patches seen at the start", 10, all_seen)) return 1;
+    // The servo's error reaches us in its heartbeat, once a second: the next one after the move.
+    if (runtime::StopSignal::wait_for(std::chrono::milliseconds(1200))) return 1;
     const double start_px = cell.stat("ibvs_servo.error_rms_px");
 
     spdlog::info("step 4/4: arm: the servo brings the patches back onto the registered image points");

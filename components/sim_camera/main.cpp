@@ -16,6 +16,8 @@
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 #include "vigor/sim_camera/delay_line.hpp"
+#include "vigor/sim_camera/exposure_clock.hpp"
+#include "vigor/sim_camera/joint_inbox.hpp"
 #include "vigor/sim_camera/eye_in_hand_view.hpp"
 
 namespace vigor::sim_camera {
@@ -74,6 +76,7 @@ class SimCamera {
         period_(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz))),
         latency_(std::chrono::nanoseconds(static_cast<int64_t>(config.latency_ms * 1e6))),
         camera_(ctx.participant(), config.camera_id, config.frame_id),
+        joints_(config.joint_state_topic),
         joint_sub_(
             ctx.participant(), config.joint_state_topic, runtime::QosKind::kState,
             [this](const msg::JointState& m, const runtime::SampleMeta&) { on_joint_state(m); }),
@@ -87,7 +90,12 @@ class SimCamera {
     camera_.publish_info(view_.camera().intrinsics());
     ctx.health().set(msg::HEALTH_WARNING, "waiting for " + config.joint_state_topic);
     last_report_ = Clock::now();
-    render_thread_ = std::thread([this] { render_loop(); });
+    clock_ = std::make_unique<ExposureClock>(period_, [this] { expose(); },
+                                             [this](const std::string& what) {
+                                               spdlog::error("sim_camera: rendering failed: {}", what);
+                                               ctx_.health().set(msg::HEALTH_CRITICAL,
+                                                                 "rendering failed: " + what);
+                                             });
     ctx.every(std::chrono::seconds(1), [this] { report(); });
     const auto& k = view_.camera().intrinsics();
     spdlog::info("sim_camera: {}x{} at {} Hz, latency {} ms, on camera/{}/{{frame,image,info}}",
@@ -95,12 +103,7 @@ class SimCamera {
   }
 
   ~SimCamera() {
-    {
-      std::lock_guard lock(stop_mutex_);
-      stopping_ = true;
-    }
-    stop_changed_.notify_all();
-    if (render_thread_.joinable()) render_thread_.join();
+    clock_.reset();
     delay_line_.stop();
   }
   SimCamera(const SimCamera&) = delete;
@@ -111,47 +114,11 @@ class SimCamera {
     std::vector<std::string> names;
     names.reserve(m.name().size());
     for (const auto& n : m.name()) names.push_back(n.to_string());
-    std::string why;
-    auto joints = cell_joints_from(names, m.position(), &why);
-    std::lock_guard lock(joints_mutex_);
-    if (!joints) {
-      ++rejected_joint_states_;
-      if (rejected_joint_states_ == 1 || rejected_joint_states_ % 100 == 0) {
-        spdlog::warn("{}: joint state refused ({} so far): {}", config_.joint_state_topic,
-                     rejected_joint_states_, why);
-      }
-      return;
-    }
-    latest_ = *joints;
-    last_joint_rx_ = Clock::now();
-  }
-
-  // Exposures on a fixed grid of period_; an overrun skips the missed exposures (a real camera
-  // drops frames), it never bursts to catch up.
-  void render_loop() {
-    auto next = Clock::now();
-    std::unique_lock stop_lock(stop_mutex_);
-    while (!stopping_) {
-      next += period_;
-      if (stop_changed_.wait_until(stop_lock, next, [this] { return stopping_; })) break;
-      if (Clock::now() - next > period_) next = Clock::now();
-      stop_lock.unlock();
-      try {
-        expose();
-      } catch (const std::exception& e) {
-        spdlog::error("sim_camera: rendering failed: {}", e.what());
-        ctx_.health().set(msg::HEALTH_CRITICAL, std::string("rendering failed: ") + e.what());
-      }
-      stop_lock.lock();
-    }
+    joints_.put(names, m.position());
   }
 
   void expose() {
-    std::optional<CellJoints> joints;
-    {
-      std::lock_guard lock(joints_mutex_);
-      joints = latest_;
-    }
+    const std::optional<CellJoints> joints = joints_.latest();
     if (!joints) return;  // no joint state yet: no image
     Exposure e;
     // Stamp first: publishing at exposed + latency is then never less than latency after it.
@@ -193,15 +160,10 @@ class SimCamera {
     h.set_stat("latency_ms", config_.latency_ms);
     frames_at_report_ = frames;
 
-    bool have_joints = false;
-    double age_ms = 0;
-    {
-      std::lock_guard lock(joints_mutex_);
-      have_joints = latest_.has_value();
-      age_ms = std::chrono::duration<double, std::milli>(now - last_joint_rx_).count();
-      h.set_stat("rejected_joint_states", static_cast<double>(rejected_joint_states_));
-    }
-    if (!have_joints) {
+    const JointInbox::Status joints = joints_.status();
+    h.set_stat("rejected_joint_states", static_cast<double>(joints.rejected));
+    const double age_ms = joints.age_ms;
+    if (!joints.have) {
       h.set(msg::HEALTH_WARNING, "waiting for " + config_.joint_state_topic);
     } else if (age_ms > config_.joint_state_timeout_ms) {
       h.set(msg::HEALTH_WARNING, config_.joint_state_topic + " stale: last one " +
@@ -219,10 +181,7 @@ class SimCamera {
 
   camera_publisher::CameraPublisher camera_;  // the delay line's thread publishes, report() reads
 
-  std::mutex joints_mutex_;
-  std::optional<CellJoints> latest_;
-  Clock::time_point last_joint_rx_{};
-  uint64_t rejected_joint_states_ = 0;
+  JointInbox joints_;
 
   std::mutex stats_mutex_;
   double render_ms_sum_ = 0;
@@ -232,10 +191,7 @@ class SimCamera {
 
   runtime::Subscriber<msg::JointState> joint_sub_;
   DelayLine<Exposure> delay_line_;
-  std::mutex stop_mutex_;
-  std::condition_variable stop_changed_;
-  bool stopping_ = false;
-  std::thread render_thread_;
+  std::unique_ptr<ExposureClock> clock_;  // last: stopped first
 };
 
 }  // namespace

@@ -17,6 +17,8 @@
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 #include "vigor/sim_camera/delay_line.hpp"
+#include "vigor/sim_camera/exposure_clock.hpp"
+#include "vigor/sim_camera/joint_inbox.hpp"
 #include "vigor/sim_camera/eye_in_hand_view.hpp"
 #include "vigor/sim_camera/rig_view.hpp"
 
@@ -80,6 +82,7 @@ class StereoSim {
         view_(RigView::from_config(config.view)),
         period_(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz))),
         latency_(std::chrono::nanoseconds(static_cast<int64_t>(config.latency_ms * 1e6))),
+        joints_(config.joint_state_topic),
         joint_sub_(
             ctx.participant(), config.joint_state_topic, runtime::QosKind::kState,
             [this](const msg::JointState& m, const runtime::SampleMeta&) { on_joint_state(m); }),
@@ -99,7 +102,12 @@ class StereoSim {
       cameras_.back()->publish_info(c.intrinsics);
     }
     ctx.health().set(msg::HEALTH_WARNING, "waiting for " + config.joint_state_topic);
-    render_thread_ = std::thread([this] { render_loop(); });
+    clock_ = std::make_unique<ExposureClock>(period_, [this] { expose(); },
+                                             [this](const std::string& what) {
+                                               spdlog::error("stereo_sim: rendering failed: {}", what);
+                                               ctx_.health().set(msg::HEALTH_CRITICAL,
+                                                                 "rendering failed: " + what);
+                                             });
     ctx.every(std::chrono::seconds(1), [this] { report(); });
     const auto& k = view_.camera(0).intrinsics;
     spdlog::info(
@@ -109,12 +117,7 @@ class StereoSim {
   }
 
   ~StereoSim() {
-    {
-      std::lock_guard lock(stop_mutex_);
-      stopping_ = true;
-    }
-    stop_changed_.notify_all();
-    if (render_thread_.joinable()) render_thread_.join();
+    clock_.reset();
     delay_line_.stop();
   }
   StereoSim(const StereoSim&) = delete;
@@ -124,37 +127,7 @@ class StereoSim {
   void on_joint_state(const msg::JointState& m) {
     std::vector<std::string> names;
     for (const auto& n : m.name()) names.push_back(n.to_string());
-    std::string why;
-    auto joints = cell_joints_from(names, m.position(), &why);
-    std::lock_guard lock(joints_mutex_);
-    if (!joints) {
-      if (++rejected_joint_states_ % 100 == 1) {
-        spdlog::warn("{}: joint state refused ({} so far): {}", config_.joint_state_topic,
-                     rejected_joint_states_, why);
-      }
-      return;
-    }
-    latest_ = joints->q;
-    last_joint_rx_ = Clock::now();
-  }
-
-  // Exposures on a fixed grid; an overrun skips exposures, it never bursts to catch up.
-  void render_loop() {
-    auto next = Clock::now();
-    std::unique_lock stop_lock(stop_mutex_);
-    while (!stopping_) {
-      next += period_;
-      if (stop_changed_.wait_until(stop_lock, next, [this] { return stopping_; })) break;
-      if (Clock::now() - next > period_) next = Clock::now();
-      stop_lock.unlock();
-      try {
-        expose();
-      } catch (const std::exception& e) {
-        spdlog::error("stereo_sim: rendering failed: {}", e.what());
-        ctx_.health().set(msg::HEALTH_CRITICAL, std::string("rendering failed: ") + e.what());
-      }
-      stop_lock.lock();
-    }
+    joints_.put(names, m.position());
   }
 
   std::set<std::uint32_t> hidden_now(Clock::time_point now) {
@@ -170,12 +143,9 @@ class StereoSim {
   }
 
   void expose() {
-    std::optional<kinematics::JointVector> q;
-    {
-      std::lock_guard lock(joints_mutex_);
-      q = latest_;
-    }
-    if (!q) return;
+    const std::optional<CellJoints> joints = joints_.latest();
+    if (!joints) return;
+    const kinematics::JointVector* q = &joints->q;
     Exposure e;
     e.stamp_ns = runtime::now_ns();  // one exposure time for the pair
     const auto exposed = Clock::now();
@@ -216,14 +186,10 @@ class StereoSim {
     h.set_stat("patches_hidden", static_cast<double>(hidden));
     h.set_stat("frames", static_cast<double>(cameras_.front()->counters().frames));
     for (auto& c : cameras_) c->report(h);
-    bool have = false;
-    double age_ms = 0;
-    {
-      std::lock_guard lock(joints_mutex_);
-      have = latest_.has_value();
-      age_ms = std::chrono::duration<double, std::milli>(Clock::now() - last_joint_rx_).count();
-    }
-    if (!have) {
+    const JointInbox::Status joints = joints_.status();
+    h.set_stat("rejected_joint_states", static_cast<double>(joints.rejected));
+    const double age_ms = joints.age_ms;
+    if (!joints.have) {
       h.set(msg::HEALTH_WARNING, "waiting for " + config_.joint_state_topic);
     } else if (age_ms > config_.joint_state_timeout_ms) {
       h.set(msg::HEALTH_WARNING, config_.joint_state_topic + " stale: last one " +
@@ -241,10 +207,7 @@ class StereoSim {
   std::optional<Clock::time_point> first_exposure_;  // render thread only
   std::vector<cv::Mat> prerendered_;                 // render thread only
 
-  std::mutex joints_mutex_;
-  std::optional<kinematics::JointVector> latest_;
-  Clock::time_point last_joint_rx_{};
-  uint64_t rejected_joint_states_ = 0;
+  JointInbox joints_;
 
   std::mutex stats_mutex_;
   double render_ms_sum_ = 0;
@@ -253,10 +216,7 @@ class StereoSim {
 
   runtime::Subscriber<msg::JointState> joint_sub_;
   DelayLine<Exposure> delay_line_;
-  std::mutex stop_mutex_;
-  std::condition_variable stop_changed_;
-  bool stopping_ = false;
-  std::thread render_thread_;
+  std::unique_ptr<ExposureClock> clock_;  // last: stopped first
 };
 
 }  // namespace
