@@ -8,5 +8,5 @@ vigor_add_library(vigor_ibvs_servo
   DEPS vigor_runtime_parameters yaml-cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   vigor_add_executable(ibvs_servo SOURCES main.cpp
-    DEPS vigor_ibvs_servo vigor_pose_servo vigor_msg_convert vigor_runtime spdlog::spdlog)
+    DEPS vigor_ibvs_servo vigor_msg_convert vigor_runtime spdlog::spdlog)
 endif()

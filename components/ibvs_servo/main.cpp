@@ -17,7 +17,7 @@
 #include "vigor/ibvs_servo/stamp_pairer.hpp"
 #include "vigor/ibvs_servo/stereo_ibvs_law.hpp"
 #include "vigor/msg_convert/convert.hpp"
-#include "vigor/pose_servo/taught_target.hpp"
+#include "vigor/runtime/atomic_file.hpp"
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
@@ -85,12 +85,11 @@ struct IbvsServoConfig {
 };
 
 
-using PointMap = std::map<std::uint32_t, Eigen::Vector2d>;
 
 struct PointsSample {
   std::int64_t stamp_ns = 0;
   std::uint64_t image_seq = 0;
-  PointMap valid;  // detected (distorted) pixels
+  PixelMap valid;  // detected (distorted) pixels
 };
 
 class IbvsServo {
@@ -106,7 +105,7 @@ class IbvsServo {
                 static_cast<std::int64_t>(config.pair_wait_ms * 1e6)) {
     if (config.calibration_file.empty()) throw runtime::ConfigError("calibration_file: required");
     const stereo::RigCalibration rig = stereo::load_rig_calibration(config.calibration_file);
-    calibration_hash_ = pose_servo::file_hash(config.calibration_file);
+    calibration_hash_ = runtime::file_hash(config.calibration_file);
     gains_ = config.gains;
     gains_.min_points = static_cast<std::size_t>(config.min_patches);
     for (const auto& name : stereo::camera_names(config.camera_names)) {
@@ -162,7 +161,7 @@ class IbvsServo {
     std::string name;
     stereo::CameraCalibration calibration;
     geometry::CameraModel model;
-    std::optional<PointMap> goal;           // detected pixels
+    std::optional<PixelMap> goal;           // detected pixels
     std::int64_t goal_stamp_ns = 0;
     std::unique_ptr<runtime::Subscriber<msg::ImagePoints>> points_sub, goal_sub;
     std::unique_ptr<runtime::Publisher<msg::ImagePoints>> goal_pub;
@@ -171,13 +170,6 @@ class IbvsServo {
   static stereo::PatchLayout load_layout(const IbvsServoConfig& c) {
     if (c.patches_file.empty()) throw runtime::ConfigError("patches_file: required");
     return stereo::load_patch_layout(c.patches_file);
-  }
-
-  // The ideal (undistorted) pixel of a detected one: the pinhole of §3.2 holds for it.
-  Eigen::Vector2d ideal(const Camera& cam, const Eigen::Vector2d& px) const {
-    const Eigen::Vector3d ray = cam.model.unproject(px);
-    const auto& k = cam.calibration.intrinsics;
-    return {k.fx * ray.x() + k.cx, k.fy * ray.y() + k.cy};
   }
 
   void load_goal() {
@@ -266,7 +258,6 @@ class IbvsServo {
     auto s = sample_of(m, &why);
     std::lock_guard lock(mutex_);
     if (!s) {
-      ++refused_;
       spdlog::warn("markers/{}/points refused: {}", cameras_[i]->name, why);
       return;
     }
@@ -281,7 +272,7 @@ class IbvsServo {
       bool complete = true;
       for (const auto& s : ready.samples) complete = complete && s->valid.size() == layout_.size();
       if (complete) {
-        std::vector<PointMap> set;
+        std::vector<PixelMap> set;
         for (const auto& s : ready.samples) set.push_back(s->valid);
         teach_window_.push_back(set);
         if (teach_window_.size() > static_cast<std::size_t>(config_.teach_frames)) {
@@ -306,13 +297,8 @@ class IbvsServo {
         goal_stale = true;
         continue;
       }
-      CameraFeatures f;
-      f.camera_from_base = cam.calibration.camera_from_base();
-      f.alpha_u = cam.calibration.intrinsics.fx;
-      f.alpha_v = cam.calibration.intrinsics.fy;
-      for (const auto& [id, px] : ready.samples[i]->valid) f.observed[id] = ideal(cam, px);
-      for (const auto& [id, px] : *cam.goal) f.goal[id] = ideal(cam, px);
-      features.push_back(std::move(f));
+      features.push_back(camera_features(cam.calibration.camera_from_base(), cam.model,
+                                         ready.samples[i]->valid, *cam.goal));
     }
     const PatchPoints points = locate_patches(seen, layout_, last_flange_);
     if (points.base_from_flange) last_flange_ = points.base_from_flange;
@@ -373,7 +359,7 @@ class IbvsServo {
     ImageGoal goal;
     double spread = 0;
     for (std::size_t i = 0; i < cameras_.size(); ++i) {
-      PointMap mean;
+      PixelMap mean;
       for (const auto& set : teach_window_) {
         for (const auto& [id, px] : set[i]) {
           mean.try_emplace(id, Eigen::Vector2d::Zero()).first->second +=
@@ -448,11 +434,11 @@ class IbvsServo {
   runtime::Publisher<msg::VelocityScrew> screw_pub_;
   std::mutex mutex_;
   StampPairer<PointsSample> pairer_;
-  std::vector<std::vector<PointMap>> teach_window_;
+  std::vector<std::vector<PixelMap>> teach_window_;
   std::optional<Eigen::Isometry3d> last_flange_;
   geometry::Vector6d last_screw_ = geometry::Vector6d::Zero();
   std::int64_t last_points_rx_ns_ = 0, source_stamp_ns_ = 0;
-  std::uint64_t seq_ = 0, goal_seq_ = 0, refused_ = 0;
+  std::uint64_t seq_ = 0, goal_seq_ = 0;
   std::unique_ptr<runtime::Subscriber<msg::OperatorCommand>> command_sub_;
 };
 

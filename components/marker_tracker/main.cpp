@@ -91,7 +91,7 @@ class MarkerTracker {
     std::unique_ptr<PatchTracker> tracker;
     std::unique_ptr<runtime::Publisher<msg::ImagePoints>> points_pub;
     cv::Mat frame, gray;
-    uint64_t seq = 0, frames = 0, searches = 0, all_seen = 0;
+    uint64_t seq = 0, frames = 0, searches = 0;
     double ms_sum = 0;
     std::size_t visible = 0;
     std::string reason;
@@ -143,7 +143,6 @@ class MarkerTracker {
     cam.points_pub->publish(out);
     ++cam.frames;
     cam.searches += o.searched_whole_image ? 1 : 0;
-    cam.all_seen += o.visible == cam.tracker->layout().size() ? 1 : 0;
     cam.ms_sum += (runtime::monotonic_ns() - t0) * 1e-6;
     // Logged when the state or the number of patches changes, not on every new figure.
     const bool tracking = o.state == PatchTrackState::kTracking;

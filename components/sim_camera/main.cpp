@@ -54,18 +54,6 @@ struct Exposure {
   cv::Mat image;  // mono8, continuous
 };
 
-camera_publisher::PixelView pixels_of(const cv::Mat& mono8) {
-  if (mono8.type() != CV_8UC1 || !mono8.isContinuous()) {
-    throw std::logic_error("sim_camera: the rendered image is not a continuous mono8 image");
-  }
-  const auto step = static_cast<uint32_t>(mono8.cols);
-  return {mono8.data,
-          static_cast<size_t>(step) * static_cast<size_t>(mono8.rows),
-          static_cast<uint32_t>(mono8.cols),
-          static_cast<uint32_t>(mono8.rows),
-          step,
-          "mono8"};
-}
 
 class SimCamera {
  public:
@@ -138,7 +126,7 @@ class SimCamera {
   }
 
   // On the delay line's thread, latency_ after the exposure.
-  void publish(Exposure& e) { camera_.publish(e.stamp_ns, pixels_of(e.image)); }
+  void publish(Exposure& e) { camera_.publish(e.stamp_ns, camera_publisher::mono8_pixels(e.image)); }
 
   void report() {
     const auto now = Clock::now();

@@ -64,15 +64,6 @@ struct Exposure {
   std::vector<cv::Mat> images;  // one per camera, mono8, continuous
 };
 
-camera_publisher::PixelView pixels_of(const cv::Mat& mono8) {
-  const auto step = static_cast<uint32_t>(mono8.cols);
-  return {mono8.data,
-          static_cast<size_t>(step) * static_cast<size_t>(mono8.rows),
-          static_cast<uint32_t>(mono8.cols),
-          static_cast<uint32_t>(mono8.rows),
-          step,
-          "mono8"};
-}
 
 class StereoSim {
  public:
@@ -89,7 +80,7 @@ class StereoSim {
         delay_line_([this](Exposure& e) {
           try {
             for (std::size_t i = 0; i < e.images.size(); ++i) {
-              cameras_[i]->publish(e.stamp_ns, pixels_of(e.images[i]));
+              cameras_[i]->publish(e.stamp_ns, camera_publisher::mono8_pixels(e.images[i]));
             }
           } catch (const std::exception& ex) {
             spdlog::error("stereo_sim: publishing failed: {}", ex.what());

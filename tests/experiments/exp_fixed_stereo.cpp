@@ -145,11 +145,6 @@ HomingResult home(sim_camera::RigView& view, const stereo::RigCalibration& calib
     cals.push_back(calibration.find(view.camera(c).name));
     models.emplace_back(cals.back()->intrinsics);
   }
-  auto ideal = [&](std::size_t i, const Eigen::Vector2d& px) {
-    const Eigen::Vector3d ray = models[i].unproject(px);
-    const auto& k = cals[i]->intrinsics;
-    return Eigen::Vector2d(k.fx * ray.x() + k.cx, k.fy * ray.y() + k.cy);
-  };
   std::vector<marker_tracker::PatchTracker> trackers;
   for (std::size_t i = 0; i < cameras.size(); ++i) trackers.emplace_back(view.patches(), models[i], marker_tracker::PatchTrackerOptions{});
   // Register the goal: the mean of 10 frames at the target.
@@ -175,18 +170,12 @@ HomingResult home(sim_camera::RigView& view, const stereo::RigCalibration& calib
     for (std::size_t i = 0; i < cameras.size(); ++i) {
       const auto o = trackers[i].update(view.render(cameras[i], q), (100 + f) * 40'000'000LL);
       ibvs_servo::CameraPatches s{&models[i], cals[i]->camera_from_base(), {}};
-      ibvs_servo::CameraFeatures feat;
-      feat.camera_from_base = cals[i]->camera_from_base();
-      feat.alpha_u = cals[i]->intrinsics.fx;
-      feat.alpha_v = cals[i]->intrinsics.fy;
       for (const auto& p : o.points) {
-        if (!p.valid) continue;
-        s.pixels[p.id] = p.pixel;
-        feat.observed[p.id] = ideal(i, p.pixel);
+        if (p.valid) s.pixels[p.id] = p.pixel;
       }
-      for (const auto& [id, px] : goal[i]) feat.goal[id] = ideal(i, px);
-      seen.push_back(s);
-      features.push_back(feat);
+      features.push_back(
+          ibvs_servo::camera_features(s.camera_from_base, models[i], s.pixels, goal[i]));
+      seen.push_back(std::move(s));
     }
     // The command computed from this frame acts from the next one on.
     q += qdot * dt;

@@ -4,11 +4,25 @@
 #include <array>
 #include <chrono>
 #include <cstring>
+#include <stdexcept>
 
 #include "vigor/msg_convert/convert.hpp"
 #include "vigor/runtime/time.hpp"
 
 namespace vigor::camera_publisher {
+
+PixelView mono8_pixels(const cv::Mat& image) {
+  if (image.type() != CV_8UC1 || !image.isContinuous()) {
+    throw std::logic_error("the rendered image is not a continuous mono8 image");
+  }
+  const auto step = static_cast<std::uint32_t>(image.cols);
+  return {image.data,
+          static_cast<std::size_t>(step) * static_cast<std::size_t>(image.rows),
+          static_cast<std::uint32_t>(image.cols),
+          static_cast<std::uint32_t>(image.rows),
+          step,
+          "mono8"};
+}
 
 namespace {
 

@@ -24,11 +24,9 @@ std::optional<Triangulated> triangulate(const std::vector<CameraView>& views,
   if (std::abs(h(3)) < 1e-12) return std::nullopt;
   Eigen::Vector3d X = h.head<3>() / h(3);
   // Gauss-Newton on the pixel residuals (distortion included), a few steps from the DLT point.
-  double rms = 0;
   for (int iteration = 0; iteration < 10; ++iteration) {
     Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
     Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
-    double sum2 = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d pc = views[i].camera_from_base * X;
       Eigen::Vector2d pixel;
@@ -38,9 +36,10 @@ std::optional<Triangulated> triangulate(const std::vector<CameraView>& views,
       const Eigen::Vector2d r = pixel - pixels[i];
       JtJ += Jx.transpose() * Jx;
       Jtr += Jx.transpose() * r;
-      sum2 += r.squaredNorm();
     }
-    rms = std::sqrt(sum2 / static_cast<double>(n));
+    // Nearly parallel rays: the depth is not determined.
+    const Eigen::Vector3d eigen = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(JtJ).eigenvalues();
+    if (!(eigen(0) > 1e-12 * eigen(2))) return std::nullopt;
     const Eigen::Vector3d step = JtJ.ldlt().solve(-Jtr);
     if (!step.allFinite()) return std::nullopt;
     X += step;
@@ -53,9 +52,7 @@ std::optional<Triangulated> triangulate(const std::vector<CameraView>& views,
     if (!views[i].camera->project(views[i].camera_from_base * X, pixel)) return std::nullopt;
     sum2 += (pixel - pixels[i]).squaredNorm();
   }
-  rms = std::sqrt(sum2 / static_cast<double>(n));
-  // Nearly parallel rays: the depth is not determined (the normal matrix is ill-conditioned).
-  return Triangulated{X, rms};
+  return Triangulated{X, std::sqrt(sum2 / static_cast<double>(n))};
 }
 
 }  // namespace vigor::stereo

@@ -37,7 +37,6 @@ PatchPoints locate_patches(const std::vector<CameraPatches>& cameras,
       points.push_back(t->point_in_base);
     }
   }
-  out.triangulated = indices.size();
   if (indices.size() >= 3) {
     if (const auto fit = stereo::fit_layout_to_points(layout, indices, points)) {
       fill_from_pose(out, layout, fit->base_from_flange);
@@ -46,7 +45,6 @@ PatchPoints locate_patches(const std::vector<CameraPatches>& cameras,
         out.in_base[stereo::PatchLayout::id_of(indices[k])] = points[k];
       }
       out.method = "stereo";
-      out.residual = fit->rms_m;
       return out;
     }
   }
@@ -71,7 +69,6 @@ PatchPoints locate_patches(const std::vector<CameraPatches>& cameras,
   if (!pose) return out;
   fill_from_pose(out, layout, cam.camera_from_base.inverse() * pose->camera_from_flange);
   out.method = "pnp " + std::to_string(best);
-  out.residual = pose->rms_px;
   return out;
 }
 

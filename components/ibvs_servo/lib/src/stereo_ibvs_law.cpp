@@ -8,6 +8,23 @@
 
 namespace vigor::ibvs_servo {
 
+CameraFeatures camera_features(const Eigen::Isometry3d& camera_from_base,
+                               const geometry::CameraModel& model, const PixelMap& observed,
+                               const PixelMap& goal) {
+  const auto& k = model.intrinsics();
+  auto ideal = [&](const Eigen::Vector2d& px) {
+    const Eigen::Vector3d ray = model.unproject(px);
+    return Eigen::Vector2d(k.fx * ray.x() + k.cx, k.fy * ray.y() + k.cy);
+  };
+  CameraFeatures f;
+  f.camera_from_base = camera_from_base;
+  f.alpha_u = k.fx;
+  f.alpha_v = k.fy;
+  for (const auto& [id, px] : observed) f.observed[id] = ideal(px);
+  for (const auto& [id, px] : goal) f.goal[id] = ideal(px);
+  return f;
+}
+
 IbvsCommand compute_ibvs_command(const std::vector<CameraFeatures>& cameras,
                                  const std::map<std::uint32_t, Eigen::Vector3d>& points_in_base,
                                  const IbvsGains& gains) {

@@ -17,22 +17,6 @@
 
 namespace vigor::pose_servo {
 
-std::string file_hash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read the file to hash it");
-  uint64_t h = 1469598103934665603ULL;
-  char buffer[65536];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      h ^= static_cast<unsigned char>(buffer[i]);
-      h *= 1099511628211ULL;
-    }
-  }
-  std::ostringstream s;
-  s << std::hex << std::setw(16) << std::setfill('0') << h;
-  return s.str();
-}
-
 void save_target(const std::string& path, const TaughtTarget& target) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);

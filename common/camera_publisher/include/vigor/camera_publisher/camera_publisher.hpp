@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <string_view>
 
@@ -26,6 +27,10 @@ struct PixelView {
   std::uint32_t step = 0;
   std::string_view encoding;  // "mono8", "bayer_rggb8", ... (as Image.encoding)
 };
+
+// The pixels of a continuous CV_8UC1 image, as a "mono8" view (the simulated cameras' renders).
+// Throws std::logic_error for any other image: a simulator's bug, not bad input.
+PixelView mono8_pixels(const cv::Mat& image);
 
 // Since construction.
 struct PublishCounters {

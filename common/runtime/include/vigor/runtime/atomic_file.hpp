@@ -9,4 +9,8 @@ namespace vigor::runtime {
 void write_file_atomically(const std::string& path, const std::string& text,
                            const std::string& what);
 
+// FNV-1a 64 of a file's bytes as 16 hex digits (what a taught target or goal was made with);
+// throws std::runtime_error if it cannot be read.
+std::string file_hash(const std::string& path);
+
 }  // namespace vigor::runtime

@@ -26,8 +26,6 @@ struct PatchPoints {
   std::map<std::uint32_t, Eigen::Vector3d> in_base;  // every patch of the layout when located
   std::optional<Eigen::Isometry3d> base_from_flange;
   std::string method;  // "stereo", "pnp <camera index>", or "" when not located
-  std::size_t triangulated = 0;
-  double residual = 0;  // stereo: rms of the rigid fit (m); pnp: reprojection rms (px)
 };
 
 PatchPoints locate_patches(const std::vector<CameraPatches>& cameras,

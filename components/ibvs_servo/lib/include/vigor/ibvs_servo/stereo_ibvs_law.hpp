@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "vigor/geometry/camera_model.hpp"
 #include "vigor/geometry/se3.hpp"
-#include "vigor/stereo/rig_calibration.hpp"
 
 namespace vigor::ibvs_servo {
 
@@ -49,6 +49,15 @@ struct IbvsCommand {
   bool saturated = false, converged = false;
   std::string refusal;           // non-empty: the screw is zero, and why
 };
+
+using PixelMap = std::map<std::uint32_t, Eigen::Vector2d>;
+
+// One camera's features from detected (distorted) pixels, by patch id: its calibrated pose and
+// focal lengths, and the observed and goal points as ideal pixels (undistorted through `model`,
+// then through its K), for which the pinhole of §3.2 holds.
+CameraFeatures camera_features(const Eigen::Isometry3d& camera_from_base,
+                               const geometry::CameraModel& model, const PixelMap& observed,
+                               const PixelMap& goal);
 
 IbvsCommand compute_ibvs_command(const std::vector<CameraFeatures>& cameras,
                                  const std::map<std::uint32_t, Eigen::Vector3d>& points_in_base,

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
+
+#include "vigor/runtime/atomic_file.hpp"
 #include <vector>
 
 namespace vigor::pose_servo {
@@ -22,8 +24,7 @@ struct TaughtTarget {
   int64_t taught_at_ns = 0;
 };
 
-// FNV-1a 64 of a file's bytes as 16 hex digits; throws if it cannot be read.
-std::string file_hash(const std::string& path);
+using runtime::file_hash;  // the model file's hash guards the target
 
 // Writes atomically (a temporary file, fsync, rename): a crash never leaves half a target.
 void save_target(const std::string& path, const TaughtTarget& target);
