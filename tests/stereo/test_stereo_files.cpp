@@ -145,7 +145,7 @@ TEST(ImageGoalFile, RoundTripsAndRefusesBadIds) {
   EXPECT_EQ(back.cameras.at("left").at(1), Eigen::Vector2d(100.25, 200.5));
   const std::string bad = write_file("vigor_goal_bad.yaml",
                                      "cameras:\n  left: {ids: [1, 0.5], pixels: [1, 2, 3, 4]}\n");
-  EXPECT_NE(error_of([&] { ibvs_servo::load_image_goal(bad); }).find("not a patch id"),
+  EXPECT_NE(error_of([&] { ibvs_servo::load_image_goal(bad); }).find("is not an id (1..64)"),
             std::string::npos);
   const std::string odd = write_file("vigor_goal_odd.yaml",
                                      "cameras:\n  left: {ids: [1, 2], pixels: [1, 2, 3]}\n");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <limits>
 #include <stdexcept>
@@ -116,6 +117,27 @@ Jacobian ArmModel::jacobian_flange(const JointVector& q) const {
   J.topRows<3>() = Rt * J.topRows<3>();
   J.bottomRows<3>() = Rt * J.bottomRows<3>();
   return J;
+}
+
+std::optional<JointVector> ArmModel::inverse_kinematics(const Eigen::Isometry3d& target,
+                                                        const JointVector& seed) const {
+  KDL::ChainIkSolverPos_LMA solver(kdl_->chain, 1e-6, 500);
+  KDL::Frame f;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) f.M(r, c) = target.linear()(r, c);
+    f.p(r) = target.translation()(r);
+  }
+  KDL::JntArray q_out(kJointCount);
+  solver.CartToJnt(to_kdl(seed), f, q_out);
+  const JointVector q = q_out.data;
+  if (!q.allFinite()) return std::nullopt;
+  // The solver's own return code is weak (it reports success on its iteration limit too): the
+  // answer is judged by where it puts the flange.
+  const Eigen::Isometry3d reached = base_from_flange(q);
+  const double position = (reached.translation() - target.translation()).norm();
+  const double angle = Eigen::AngleAxisd(reached.linear().transpose() * target.linear()).angle();
+  if (position > 1e-4 || angle > 1e-4) return std::nullopt;
+  return q;
 }
 
 const KDL::Chain& ArmModel::kdl_chain() const { return kdl_->chain; }

@@ -2,14 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <stdexcept>
 #include <vector>
 
 #include "vigor/runtime/atomic_file.hpp"
 #include "vigor/runtime/parameters.hpp"
+#include "vigor/stereo/pixel_set_file.hpp"
 #include "vigor/stereo/rig_calibration.hpp"
 
 namespace vigor::ibvs_servo {
@@ -36,25 +34,8 @@ ImageGoal load_image_goal(const std::string& path) {
   goal.taught_at_ns = static_cast<std::int64_t>(taught);
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string key = "cameras." + names[i];
-    if (ids[i].empty() || pixels[i].size() != 2 * ids[i].size()) {
-      throw std::runtime_error(path + ": " + key + ": expected ids and two pixel coordinates per id (" +
-                               std::to_string(ids[i].size()) + " ids, " +
-                               std::to_string(pixels[i].size()) + " numbers)");
-    }
-    auto& points = goal.cameras[names[i]];
-    for (std::size_t k = 0; k < ids[i].size(); ++k) {
-      const double id = ids[i][k];
-      if (!(id >= 1) || id != std::floor(id) || id > 64) {
-        throw std::runtime_error(path + ": " + key + ".ids: " + std::to_string(id) +
-                                 " is not a patch id (1..64)");
-      }
-      const Eigen::Vector2d px(pixels[i][2 * k], pixels[i][2 * k + 1]);
-      if (!px.allFinite()) throw std::runtime_error(path + ": " + key + ".pixels: not finite");
-      if (!points.emplace(static_cast<std::uint32_t>(id), px).second) {
-        throw std::runtime_error(path + ": " + key + ".ids: patch " + std::to_string(int(id)) +
-                                 " twice");
-      }
-    }
+    if (ids[i].empty()) throw std::runtime_error(path + ": " + key + ": no points");
+    goal.cameras[names[i]] = stereo::pixel_set_from(path, key, ids[i], pixels[i], 1, 64);
   }
   return goal;
 }
@@ -65,16 +46,8 @@ void save_image_goal(const std::string& path, const ImageGoal& goal) {
   out << YAML::Comment("Registered image goal of ibvs_servo (taught by TEACH). Written atomically.");
   out << YAML::BeginMap << YAML::Key << "cameras" << YAML::Value << YAML::BeginMap;
   for (const auto& [name, points] : goal.cameras) {
-    std::vector<double> ids, pixels;
-    for (const auto& [id, px] : points) {
-      ids.push_back(id);
-      pixels.push_back(px.x());
-      pixels.push_back(px.y());
-    }
-    out << YAML::Key << name << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "ids" << YAML::Value << YAML::Flow << ids;
-    out << YAML::Key << "pixels" << YAML::Value << YAML::Flow << pixels;
-    out << YAML::EndMap;
+    out << YAML::Key << name << YAML::Value;
+    stereo::emit_pixel_set(out, points);
   }
   out << YAML::EndMap;
   out << YAML::Key << "calibration_hash" << YAML::Value << goal.calibration_hash;

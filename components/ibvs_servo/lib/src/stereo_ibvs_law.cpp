@@ -5,6 +5,7 @@
 #include <set>
 
 #include "vigor/ibvs_servo/interaction_matrix.hpp"
+#include "vigor/stereo/ideal_pixels.hpp"
 
 namespace vigor::ibvs_servo {
 
@@ -12,10 +13,7 @@ CameraFeatures camera_features(const Eigen::Isometry3d& camera_from_base,
                                const geometry::CameraModel& model, const PixelMap& observed,
                                const PixelMap& goal) {
   const auto& k = model.intrinsics();
-  auto ideal = [&](const Eigen::Vector2d& px) {
-    const Eigen::Vector3d ray = model.unproject(px);
-    return Eigen::Vector2d(k.fx * ray.x() + k.cx, k.fy * ray.y() + k.cy);
-  };
+  auto ideal = [&](const Eigen::Vector2d& px) { return stereo::ideal_pixel(model, px); };
   CameraFeatures f;
   f.camera_from_base = camera_from_base;
   f.alpha_u = k.fx;

@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "vigor/kinematics/types.hpp"
@@ -65,6 +66,13 @@ class ArmModel {
   // Body Jacobian: the flange's twist expressed in the flange frame,
   // J_flange = diag(R^T, R^T) J_base with R the rotation of base_from_flange(q).
   Jacobian jacobian_flange(const JointVector& q) const;
+
+  // Inverse kinematics by KDL's Levenberg-Marquardt solver (ChainIkSolverPos_LMA) from `seed`:
+  // the joints nearest the seed's branch that put the flange at `target` within 0.1 mm and
+  // 1e-4 rad, nullopt when it does not converge there (out of reach, or a far branch). Joint
+  // limits are not applied: check within_limits() on the answer.
+  std::optional<JointVector> inverse_kinematics(const Eigen::Isometry3d& target,
+                                                const JointVector& seed) const;
 
   // True when lower <= q <= upper for every joint.
   bool within_limits(const JointVector& q) const;
