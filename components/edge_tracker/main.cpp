@@ -4,7 +4,6 @@
 
 #include <mutex>
 #include <optional>
-#include <opencv2/imgproc.hpp>
 
 #include "vigor/msg_convert/convert.hpp"
 #include "vigor/runtime/component.hpp"
@@ -170,13 +169,7 @@ class EdgeTrackerComponent {
     const int64_t t0 = runtime::monotonic_ns();
     try {
       cv::Mat image = view();
-      if (image.type() == CV_8UC3) {
-        cv::cvtColor(image, gray_, cv::COLOR_RGB2GRAY);
-        image = gray_;
-      } else if (image.type() == CV_16UC1) {
-        image.convertTo(gray_, CV_8U, 1.0 / 256);
-        image = gray_;
-      }
+      image = msg_convert::mono8_of(image, gray_);
       r = tracker_.track(image, stamp_ns);  // the pose predicted at the image's time
     } catch (const std::invalid_argument& e) {
       r.status = TrackStatus::kLost;

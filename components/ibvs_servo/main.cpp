@@ -14,7 +14,7 @@
 
 #include "vigor/ibvs_servo/image_goal.hpp"
 #include "vigor/ibvs_servo/patch_points.hpp"
-#include "vigor/ibvs_servo/stamp_pairer.hpp"
+#include "vigor/stereo/stamp_pairer.hpp"
 #include "vigor/ibvs_servo/stereo_ibvs_law.hpp"
 #include "vigor/msg_convert/convert.hpp"
 #include "vigor/runtime/atomic_file.hpp"
@@ -250,7 +250,10 @@ class IbvsServo {
     }
     cameras_[i]->goal = s->valid;
     cameras_[i]->goal_stamp_ns = s->stamp_ns;
-    ctx_.health().set_stat("has_goal", 1);
+    // An empty goal is a withdrawn one (goal_transfer: the workpiece moved): nothing to servo to.
+    bool all = true;
+    for (const auto& cam : cameras_) all = all && cam->goal && !cam->goal->empty();
+    ctx_.health().set_stat("has_goal", all ? 1 : 0);
   }
 
   void on_points(std::size_t i, const msg::ImagePoints& m) {
@@ -266,7 +269,7 @@ class IbvsServo {
     for (auto& ready : pairer_.push(i, s->stamp_ns, *s, now)) servo(ready);
   }
 
-  void servo(const StampPairer<PointsSample>::Ready& ready) {
+  void servo(const stereo::StampPairer<PointsSample>::Ready& ready) {
     // Teach window: paired sets with every patch in every camera.
     if (ready.paired) {
       bool complete = true;
@@ -433,7 +436,7 @@ class IbvsServo {
   std::vector<std::unique_ptr<Camera>> cameras_;
   runtime::Publisher<msg::VelocityScrew> screw_pub_;
   std::mutex mutex_;
-  StampPairer<PointsSample> pairer_;
+  stereo::StampPairer<PointsSample> pairer_;
   std::vector<std::vector<PixelMap>> teach_window_;
   std::optional<Eigen::Isometry3d> last_flange_;
   geometry::Vector6d last_screw_ = geometry::Vector6d::Zero();

@@ -5,7 +5,6 @@
 #include <spdlog/spdlog.h>
 
 #include <mutex>
-#include <opencv2/imgproc.hpp>
 
 #include "vigor/marker_tracker/patch_tracker.hpp"
 #include "vigor/msg_convert/convert.hpp"
@@ -116,13 +115,7 @@ class MarkerTracker {
       msg_convert::view_of(m).copyTo(cam.frame);
       if (!meta.still_valid()) throw std::invalid_argument("frame overwritten while copying it");
       cv::Mat image = cam.frame;
-      if (image.type() == CV_8UC3) {
-        cv::cvtColor(image, cam.gray, cv::COLOR_RGB2GRAY);
-        image = cam.gray;
-      } else if (image.type() == CV_16UC1) {
-        image.convertTo(cam.gray, CV_8U, 1.0 / 256);
-        image = cam.gray;
-      }
+      image = msg_convert::mono8_of(image, cam.gray);
       o = cam.tracker->update(image, m.stamp_ns());
     } catch (const std::invalid_argument& e) {
       o = {};

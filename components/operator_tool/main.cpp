@@ -262,7 +262,12 @@ int main(int argc, char** argv) {
   auto* stop = app.add_subcommand("stop", "Controlled stop of everything; latched until 'clear'");
   stop->add_option("--reason", o.text, "Why (kept in the robot's status)");
   auto* clear = app.add_subcommand("clear", "Clear the gateway's latched stop reason");
-  auto* teach = app.add_subcommand("teach", "Teach the servo its target: pose_servo stores the current tracked pose, ibvs_servo the patches' current image position");
+  auto* teach = app.add_subcommand(
+      "teach",
+      "Teach the servo its target: pose_servo stores the current tracked pose, ibvs_servo the "
+      "patches' current image position, goal_transfer the reference pair (workpiece and effector)");
+  auto* goal = app.add_subcommand(
+      "goal", "Ask goal_transfer for the servo's goal from the current stereo pair (before ARM)");
   auto* jog_joint =
       app.add_subcommand("jog-joint", "Jog in joint space while the command repeats (deadman)");
   jog_joint->add_option("velocities", o.values, "6 joint velocities, rad/s")
@@ -318,6 +323,7 @@ int main(int argc, char** argv) {
   add_target(set_pose, "edge_tracker");
   add_target(stop, "");
   add_target(snapshot, "");
+  add_target(goal, "goal_transfer");
 
   CLI11_PARSE(app, argc, argv);
   runtime::setup_logging("op", log_level);
@@ -382,6 +388,7 @@ int main(int argc, char** argv) {
     if (set_pose->parsed()) return send(participant, msg::OP_SET_POSE, o);
     if (turntable->parsed()) return send(participant, msg::OP_STEP_TURNTABLE, o);
     if (snapshot->parsed()) return send(participant, msg::OP_SNAPSHOT, o);
+    if (goal->parsed()) return send(participant, msg::OP_COMPUTE_GOAL, o);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

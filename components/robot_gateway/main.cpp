@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "vigor/runtime/priority_inheriting_mutex.hpp"
+#include "vigor/robot_gateway/arm_interlocks.hpp"
 #include "vigor/robot_gateway/controller_client.hpp"
 #include "vigor/robot_gateway/gateway_core.hpp"
 #include "vigor/runtime/component.hpp"
@@ -22,8 +23,8 @@ namespace {
 
 struct GatewayConfig {
   GatewayParameters core;
-  std::string screw_topic, command_topic, joint_state_topic, status_topic;
-  double status_rate_hz = 0;
+  std::string screw_topic, command_topic, joint_state_topic, status_topic, interlocks;
+  double status_rate_hz = 0, interlock_max_age_ms = 0;
 
   void declare(runtime::Parameters& p) {
     core.declare(p);
@@ -34,6 +35,12 @@ struct GatewayConfig {
     p.declare("topics.status", status_topic, "robot/status", "RobotStatus output");
     p.declare("status_rate_hz", status_rate_hz, 20.0,
               "RobotStatus rate (also published at once on every change of mode)", {1.0, 1000.0});
+    p.declare("arm.interlocks", interlocks, "",
+              "component.stat, comma-separated: each must be 1 in that component's heartbeat to "
+              "arm, and a stop is latched when one falls while armed (e.g. "
+              "goal_transfer.goal_ready); empty: none");
+    p.declare("arm.interlock_max_age_ms", interlock_max_age_ms, 3000.0,
+              "an interlock's heartbeat older than this fails it", {100.0, 60000.0});
   }
 };
 
@@ -59,6 +66,8 @@ class RobotGateway {
         client_(core_, config.core),
         joint_pub_(ctx.participant(), config.joint_state_topic, runtime::QosKind::kState),
         status_pub_(ctx.participant(), config.status_topic, runtime::QosKind::kLatched),
+        interlocks_(parse_interlocks(config.interlocks),
+                    static_cast<std::int64_t>(config.interlock_max_age_ms * 1e6)),
         screw_sub_(
             ctx.participant(), config.screw_topic, runtime::QosKind::kCommand,
             [this](const msg::VelocityScrew& m, const runtime::SampleMeta&) { on_screw(m); },
@@ -66,6 +75,13 @@ class RobotGateway {
         command_sub_(
             ctx.participant(), config.command_topic, runtime::QosKind::kEvent,
             [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); }) {
+    if (!interlocks_.empty()) {
+      health_sub_ = std::make_unique<runtime::Subscriber<msg::Health>>(
+          ctx.participant(), "health", runtime::QosKind::kLatched,
+          [this](const msg::Health& m, const runtime::SampleMeta&) { on_health(m); });
+      ctx.every(std::chrono::milliseconds(100), [this] { check_interlocks(); });
+      spdlog::info("robot_gateway: arming requires {}", config.interlocks);
+    }
     // The controller-link thread logs a latched stop: never onto a blocked stderr pipe.
     runtime::log_without_blocking();
     // The controller-link thread (real-time) only counts and posts; this thread does the DDS
@@ -87,6 +103,7 @@ class RobotGateway {
     ctx.every(std::chrono::seconds(1), [this] { report_screw_gaps(); });
   }
   ~RobotGateway() {
+    health_sub_.reset();
     client_.stop();
     stopping_ = true;
     cycles_.close();
@@ -117,6 +134,23 @@ class RobotGateway {
     }
     last_screw_rx_ns_ = now;
   }
+  void on_health(const msg::Health& m) {
+    std::map<std::string, double> stats;
+    for (const auto& kv : m.stats()) stats[kv.key().to_string()] = kv.value();
+    interlocks_.heard(m.name().to_string(), stats, m.message().to_string(), runtime::monotonic_ns());
+    check_interlocks();
+  }
+
+  // While armed, an interlock that falls (or whose heartbeat stops) latches a controlled stop.
+  void check_interlocks() {
+    if (core_.status().mode != Mode::kArmed) return;
+    const std::string why = interlocks_.why_not(runtime::monotonic_ns());
+    if (why.empty()) return;
+    spdlog::warn("robot_gateway: {}: stopping", why);
+    core_.stop_because(why);
+    publish_status(core_.status());
+  }
+
   void report_screw_gaps() {
     std::lock_guard lock(gap_mutex_);
     ctx_.health().set_stat("screw_gap_max_ms", static_cast<double>(gap_max_ns_) / 1e6);
@@ -148,7 +182,11 @@ class RobotGateway {
     Outcome o;
     switch (m.action()) {
       case msg::OP_ARM:
-        o = core_.arm();
+        if (const std::string why = interlocks_.why_not(runtime::monotonic_ns()); !why.empty()) {
+          o = Outcome{Outcome::kRefused, why};
+        } else {
+          o = core_.arm();
+        }
         break;
       case msg::OP_DISARM:
         o = core_.disarm();
@@ -274,8 +312,11 @@ class RobotGateway {
   int64_t last_screw_rx_ns_ = 0, gap_max_ns_ = 0;
   Mode last_mode_ = Mode::kDisconnected;
   uint64_t joint_seq_ = 0, status_seq_ = 0;
+  // Before the subscriptions: their callbacks read it from the moment they exist.
+  ArmInterlocks interlocks_;
   runtime::Subscriber<msg::VelocityScrew> screw_sub_;
   runtime::Subscriber<msg::OperatorCommand> command_sub_;
+  std::unique_ptr<runtime::Subscriber<msg::Health>> health_sub_;
 };
 
 }  // namespace

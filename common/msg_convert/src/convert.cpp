@@ -1,6 +1,7 @@
 #include "vigor/msg_convert/convert.hpp"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <cstring>
 #include <stdexcept>
 
@@ -154,6 +155,18 @@ std::string encoding_of(const cv::Mat& image, const std::string& encoding) {
 cv::Mat view_of(const msg::Image& m) {
   return view(m.width(), m.height(), m.step(), m.encoding().to_string(), m.data().data(),
               m.data().size());
+}
+
+cv::Mat mono8_of(const cv::Mat& image, cv::Mat& scratch) {
+  if (image.type() == CV_8UC3) {
+    cv::cvtColor(image, scratch, cv::COLOR_RGB2GRAY);
+    return scratch;
+  }
+  if (image.type() == CV_16UC1) {
+    image.convertTo(scratch, CV_8U, 1.0 / 256);
+    return scratch;
+  }
+  return image;
 }
 
 cv::Mat view_of(const msg::ImageFrame& m) {

@@ -14,5 +14,6 @@ vigor_add_library(vigor_robot_gateway
     src/gateway_core.cpp
     src/controller_client.cpp
     src/answer_latency.cpp
+    src/arm_interlocks.cpp
   PUBLIC_DEPS vigor_kinematics vigor_controller_link vigor_runtime_parameters Eigen3::Eigen Threads::Threads
   DEPS vigor_geometry spdlog::spdlog)

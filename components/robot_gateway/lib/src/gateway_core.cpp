@@ -115,6 +115,12 @@ Outcome GatewayCore::stop(const std::string& reason) {
   return {};
 }
 
+Outcome GatewayCore::stop_because(const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  apply(modes_.latch(reason));
+  return {};
+}
+
 Outcome GatewayCore::clear() {
   std::lock_guard lock(mutex_);
   const bool at_rest = !(joints_.velocity.cwiseAbs().maxCoeff() > kAtRest);

@@ -30,6 +30,9 @@ geometry::CameraIntrinsics intrinsics_of(const msg::CameraInfo& m);
 // naming the field if the sizes, step or encoding are inconsistent.
 cv::Mat view_of(const msg::Image& m);
 cv::Mat view_of(const msg::ImageFrame& m);
+// The grey levels of an image view_of() gave: the image itself if mono8, else converted into
+// `scratch` (colour to grey, 16 bits to their high byte) and that returned.
+cv::Mat mono8_of(const cv::Mat& image, cv::Mat& scratch);
 // Fills an image message from a Mat (copy), encoding from its type unless given.
 void fill_image(msg::Image& m, const cv::Mat& image, const std::string& encoding = "");
 

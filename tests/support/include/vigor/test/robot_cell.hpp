@@ -259,6 +259,7 @@ class RobotCell {
   }
 
   runtime::Publisher<msg::TrackedPose>& pose_publisher() { return pose_pub_; }
+  runtime::Participant& participant() { return participant_; }
   testing::TcpRelay& relay() { return *relay_; }
 
   // Stops robot_sim (SIGTERM: its log is flushed) and reads every cycle it ran.

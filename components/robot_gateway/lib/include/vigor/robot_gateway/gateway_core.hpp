@@ -61,6 +61,8 @@ class GatewayCore {
   Outcome arm();
   Outcome disarm();
   Outcome stop(const std::string& reason);
+  // A controlled stop, latched with `reason` as it is (an interlock that fell while armed).
+  Outcome stop_because(const std::string& reason);
   Outcome clear();
   Outcome jog_joints(const JointVector& velocity);  // rad/s; repeat to keep moving (deadman)
   Outcome jog_cartesian(const Twist& base_twist);   // flange twist in the base frame; repeat

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-namespace vigor::ibvs_servo {
+namespace vigor::stereo {
 
 template <class T>
 class StampPairer {
@@ -91,4 +91,4 @@ class StampPairer {
   std::uint64_t paired_ = 0, unpaired_ = 0, superseded_ = 0;
 };
 
-}  // namespace vigor::ibvs_servo
+}  // namespace vigor::stereo
