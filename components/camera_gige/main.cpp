@@ -10,10 +10,10 @@
 #include <optional>
 #include <thread>
 
-#include "vigor/camera_publisher/camera_publisher.hpp"
-#include "vigor/geometry/camera_model.hpp"
 #include "vigor/camera_gige/camera_config.hpp"
 #include "vigor/camera_gige/gige_camera.hpp"
+#include "vigor/camera_publisher/camera_publisher.hpp"
+#include "vigor/geometry/camera_model.hpp"
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/stop_signal.hpp"
 
@@ -21,6 +21,10 @@ namespace vigor::camera_gige {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// capture.timestamp=device: how far a synchronised camera clock may run ahead of ours (PTP
+// keeps it within microseconds), and the longest exposure-to-arrival delay believed.
+constexpr std::int64_t kDeviceClockSlackNs = 1'000'000;
+constexpr std::int64_t kDeviceClockMaxDelayNs = 1'000'000'000;
 
 struct CameraGigeConfig {
   CameraConfig camera;
@@ -135,11 +139,29 @@ class CameraGige {
     h.set_stat("rejected", static_cast<double>(s.rejected));
     publisher_.report(h);
     h.set_stat("connected", s.connected ? 1 : 0);
+    if (s.has_clock_offset)
+      h.set_stat("clock_offset_ms", static_cast<double>(s.clock_offset_ns) * 1e-6);
     std::lock_guard lock(mutex_);
     if (!s.connected) {
       h.set(msg::HEALTH_WARNING,
             "camera lost" + (lost_reason_.empty() ? "" : ": " + lost_reason_) + "; reconnecting");
+      return;
     }
+    // With device stamps the offset is the shortest exposure-to-arrival delay: a frame arriving
+    // before it was exposed, or a second late at best, means the camera's clock is not ours and
+    // its stamps would not pair with anything stamped on this host.
+    const bool clock_wrong =
+        config_.camera.timestamp == "device" && s.has_clock_offset &&
+        (s.clock_offset_ns < -kDeviceClockSlackNs || s.clock_offset_ns > kDeviceClockMaxDelayNs);
+    if (clock_wrong) {
+      h.set(msg::HEALTH_WARNING,
+            "capture.timestamp=device but the camera's clock is " +
+                std::to_string(static_cast<double>(s.clock_offset_ns) * 1e-9) +
+                " s off this host's: synchronise it (PTP) or use capture.timestamp=estimated");
+    } else if (clock_warned_) {
+      h.set(msg::HEALTH_OK, "streaming");
+    }
+    clock_warned_ = clock_wrong;
   }
 
   runtime::Context& ctx_;
@@ -149,6 +171,7 @@ class CameraGige {
   bool size_checked_ = false;
   std::mutex mutex_;
   std::string lost_reason_;
+  bool clock_warned_ = false;           // report() only
   std::unique_ptr<GigeCamera> camera_;  // last: its thread calls into everything above
 };
 
@@ -156,7 +179,8 @@ class CameraGige {
 }  // namespace vigor::camera_gige
 
 int main(int argc, char** argv) {
-  return vigor::runtime::component_main<vigor::camera_gige::CameraGige, vigor::camera_gige::CameraGigeConfig>(
+  return vigor::runtime::component_main<vigor::camera_gige::CameraGige,
+                                        vigor::camera_gige::CameraGigeConfig>(
       argc, argv, "camera_gige",
       "GigE Vision camera (Aravis) on DDS: camera/<id>/frame (loaned), camera/<id>/image "
       "(compact, while someone listens), camera/<id>/info; capture statistics in its health.");

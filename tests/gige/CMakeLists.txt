@@ -47,3 +47,12 @@ vigor_add_gtest(test_gige_sim_cell
        vigor_test_support ${OpenCV_LIBS}
   LABELS integration TIMEOUT 300 RUN_SERIAL)
 add_dependencies(test_gige_sim_cell gige_sim)
+
+# gige_sim source=rig: the fixed stereo rig as two GigE cameras on 127.0.0.2 and 127.0.0.3 (in a
+# network namespace of the test's own, whose lo carries them: needs root, else skipped).
+vigor_add_gtest(test_gige_sim_rig
+  SOURCES test_gige_sim_rig.cpp
+  DEPS vigor_camera_gige vigor_sim_camera vigor_geometry vigor_kinematics vigor_runtime
+       vigor_runtime_parameters vigor_runtime_process vigor_test_support ${OpenCV_LIBS}
+  LABELS integration TIMEOUT 300 RUN_SERIAL)
+add_dependencies(test_gige_sim_rig gige_sim)

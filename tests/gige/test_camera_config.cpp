@@ -23,7 +23,8 @@ frame_rate: 60
 trigger: software
 features: "GainAuto=Off"
 gev: {packet_size: 8192, packet_delay_ns: 2000, socket_buffer_bytes: 4000000, packet_resend: false}
-capture: {buffer_count: 16, frame_timeout_s: 0.5, reconnect_interval_s: 0.25, clock_window_s: 5}
+capture: {buffer_count: 16, frame_timeout_s: 0.5, reconnect_interval_s: 0.25, clock_window_s: 5,
+          timestamp: device}
 )",
                 "test.yaml");
   EXPECT_EQ(c.device, "GV01");
@@ -46,6 +47,7 @@ capture: {buffer_count: 16, frame_timeout_s: 0.5, reconnect_interval_s: 0.25, cl
   EXPECT_DOUBLE_EQ(c.frame_timeout_s, 0.5);
   EXPECT_DOUBLE_EQ(c.reconnect_interval_s, 0.25);
   EXPECT_DOUBLE_EQ(c.clock_window_s, 5);
+  EXPECT_EQ(c.timestamp, "device");
 }
 
 TEST(CameraConfig, OutOfRangeValueNamesTheKey) {
@@ -60,6 +62,8 @@ TEST(CameraConfig, OutOfRangeValueNamesTheKey) {
         << e.what();
   }
   EXPECT_NE(p.defaults_as_yaml().find("packet_size"), std::string::npos);
+  EXPECT_THROW(p.set_override("camera.capture.timestamp=ptp"), vigor::runtime::ConfigError);
+  EXPECT_EQ(c.timestamp, "estimated");
 }
 
 TEST(SimulatedCameraConfig, RefusesWhatTheFakeCameraCannotServe) {

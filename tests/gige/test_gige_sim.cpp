@@ -86,6 +86,26 @@ TEST(GigeSim, FramesFromTheFrameSourceArriveIntact) {
   EXPECT_EQ(camera.statistics().failed, 0u);
 }
 
+// Free running, a frame's device timestamp is its exposure instant: the multiple of the frame
+// period it was made for, on this host's system clock (so capture.timestamp=device takes it as
+// host time, and two cameras at one rate stamp a common exposure alike).
+TEST(GigeSim, FramesAreStampedWithTheirExposureInstantOnTheFramePeriodGrid) {
+  SimulatedGigeCamera sim(sim_config(320, 240, 50), coded_source);
+  CameraConfig config = capture_config();
+  config.timestamp = "device";
+  GigeCamera camera(config);
+  FrameCollector frames(check_coded);
+  camera.start(frames.callback());
+  ASSERT_TRUE(frames.wait_for(10, 10s)) << frames.size() << " frames";
+  camera.stop();
+  expect_all_good(frames, 320, 240);
+  for (const auto& r : frames.records()) {
+    EXPECT_EQ(r.host_timestamp_ns % 20'000'000, 0) << r.host_timestamp_ns;
+    EXPECT_GE(r.receive_timestamp_ns, r.host_timestamp_ns);
+    EXPECT_LT(r.receive_timestamp_ns - r.host_timestamp_ns, 1'000'000'000);
+  }
+}
+
 TEST(GigeSim, TheFrameSourceRendersTheRegionTheClientAsksFor) {
   SimulatedGigeCamera sim(sim_config(640, 480, 30), coded_source);
   CameraConfig config = capture_config();

@@ -49,6 +49,13 @@ void declare_parameters(runtime::Parameters& p, CameraConfig& c, const std::stri
   p.declare(key("capture.clock_window_s"), c.clock_window_s, 10.0,
             "window of the running minimum that maps camera timestamps to host time",
             {0.1, 3600.0});
+  p.declare(key("capture.timestamp"), c.timestamp, "estimated",
+            "a frame's stamp: estimated (the camera's clock runs free: its timestamp mapped to "
+            "host time by the running minimum of receive - camera, which also takes the smallest "
+            "exposure-to-arrival delay for clock offset) or device (the camera's clock is this "
+            "host's system clock: IEEE 1588 (PTP) synchronised cameras, or gige_sim on this "
+            "host; the timestamp as it is, so two cameras exposed together get equal stamps)",
+            {"estimated", "device"});
 }
 
 }  // namespace vigor::camera_gige

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "aravis_support.hpp"
@@ -45,7 +46,13 @@ std::vector<DeviceInfo> discover_cameras() { return detail::discover(); }
 
 struct GigeCamera::Impl {
   explicit Impl(CameraConfig c)
-      : config(std::move(c)), clock(seconds(config.clock_window_s).count()) {
+      : config(std::move(c)),
+        device_stamps(config.timestamp == "device"),
+        clock(seconds(config.clock_window_s).count()) {
+    if (config.timestamp != "estimated" && config.timestamp != "device") {
+      throw std::invalid_argument("capture.timestamp '" + config.timestamp +
+                                  "': expected estimated or device");
+    }
     session = std::make_unique<detail::CameraSession>(config);
     info = session->info();
     stats.connected = true;
@@ -60,6 +67,7 @@ struct GigeCamera::Impl {
   std::string name() const { return config.device.empty() ? info.id : config.device; }
 
   CameraConfig config;
+  const bool device_stamps;
   FrameCallback on_frame;
   ConnectionCallback on_connection;
 
@@ -295,10 +303,15 @@ void GigeCamera::Impl::handle(ArvBuffer* buffer) {
   frame.camera_timestamp_ns = static_cast<std::int64_t>(arv_buffer_get_timestamp(buffer));
   const auto received = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(buffer));
   frame.receive_timestamp_ns = received > 0 ? received : system_now_ns();
-  frame.host_timestamp_ns =
-      frame.camera_timestamp_ns != 0
-          ? clock.to_host(frame.camera_timestamp_ns, frame.receive_timestamp_ns)
-          : frame.receive_timestamp_ns;
+  if (frame.camera_timestamp_ns == 0) {
+    frame.host_timestamp_ns = frame.receive_timestamp_ns;  // a camera without timestamps
+  } else {
+    // The estimator runs in both modes: with device stamps its minimum is the shortest
+    // exposure-to-arrival delay, which tells whether the camera's clock really is ours.
+    const std::int64_t estimated =
+        clock.to_host(frame.camera_timestamp_ns, frame.receive_timestamp_ns);
+    frame.host_timestamp_ns = device_stamps ? frame.camera_timestamp_ns : estimated;
+  }
   ++delivered;
   if (!on_frame) return;
   try {
@@ -332,6 +345,8 @@ void GigeCamera::Impl::publish_statistics(bool force) {
   stats.reconnects = reconnects;
   stats.frames_per_second = session ? fps : 0.0;
   stats.connected = session != nullptr;
+  stats.has_clock_offset = clock.has_estimate();
+  stats.clock_offset_ns = clock.offset_ns();
 }
 
 }  // namespace vigor::camera_gige

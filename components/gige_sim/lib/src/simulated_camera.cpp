@@ -2,6 +2,8 @@
 
 #include <arpa/inet.h>
 #include <arv.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -62,6 +64,23 @@ bool gvcp_port_taken(const std::string& address) {
   return false;
 }
 
+// Whether an interface of this host has `address` as its own. Linux routes all of 127.0.0.0/8
+// to lo, but only 127.0.0.1 is lo's address unless more are added, and the fake camera binds an
+// interface's address (Aravis 0.8.26 looks the interface up by it).
+bool interface_has_address(const std::string& address) {
+  in_addr wanted{};
+  if (inet_pton(AF_INET, address.c_str(), &wanted) != 1) return false;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return true;  // cannot tell: let Aravis decide
+  bool found = false;
+  for (const ifaddrs* i = list; i != nullptr && !found; i = i->ifa_next) {
+    if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET) continue;
+    found = reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr.s_addr == wanted.s_addr;
+  }
+  freeifaddrs(list);
+  return found;
+}
+
 }  // namespace
 
 FrameSource diagonal_ramp_source() {
@@ -87,6 +106,17 @@ SimulatedGigeCamera::SimulatedGigeCamera(SimulatedCameraConfig config, FrameSour
     : config_(std::move(config)), source_(std::move(source)) {
   validate(config_);
   if (!source_) throw std::runtime_error("gige_sim: no frame source");
+  if (!interface_has_address(config_.address)) {
+    std::string hint;
+    if (config_.address.rfind("127.", 0) == 0) {
+      hint =
+          " (127.0.0.0/8 is routed to lo, but only the addresses lo carries can be served: add "
+          "it with `ip addr add " +
+          config_.address + "/8 dev lo` as root, or run in a network namespace that has it)";
+    }
+    throw std::runtime_error("gige_sim: cannot serve on '" + config_.address +
+                             "': no interface of this host has that address" + hint);
+  }
   if (gvcp_port_taken(config_.address)) {
     throw std::runtime_error("gige_sim: cannot serve on '" + config_.address +
                              "': another camera already listens on its GVCP port 3956");
@@ -125,6 +155,30 @@ SimulatedGigeCamera::~SimulatedGigeCamera() {
   g_object_unref(gv);
 }
 
+// The frame's GigE Vision timestamp is its exposure instant. Free running, the fake camera
+// wakes for each frame at the next multiple of its frame period on the system clock
+// (g_get_real_time in Aravis 0.8.26) and stamps the buffer with the time it woke, which is that
+// multiple plus the scheduler's delay. The multiple itself is the exposure instant: it is the
+// same instant in every process of this host (and across hosts whose clocks PTP keeps together),
+// so two simulated cameras at one frame rate expose on one grid and stamp a pair alike, as a
+// hardware-triggered pair of PTP cameras does. Triggered frames keep the time of their trigger.
+void SimulatedGigeCamera::stamp_exposure(void* buffer_ptr) const {
+  auto* buffer = static_cast<ArvBuffer*>(buffer_ptr);
+  ArvFakeCamera* camera =
+      arv_gv_fake_camera_get_fake_camera(static_cast<ArvGvFakeCamera*>(gv_fake_camera_));
+  guint32 trigger_mode = 0, period_us = 0;
+  if (!arv_fake_camera_read_register(camera, ARV_FAKE_CAMERA_REGISTER_TRIGGER_MODE,
+                                     &trigger_mode) ||
+      !arv_fake_camera_read_register(camera, ARV_FAKE_CAMERA_REGISTER_ACQUISITION_FRAME_PERIOD_US,
+                                     &period_us) ||
+      trigger_mode != 0 || period_us == 0) {
+    return;
+  }
+  const guint64 period_ns = static_cast<guint64>(period_us) * 1000;
+  const guint64 woke_ns = arv_buffer_get_timestamp(buffer);
+  arv_buffer_set_timestamp(buffer, woke_ns - woke_ns % period_ns);
+}
+
 void SimulatedGigeCamera::fill(void* buffer_ptr, void* self_ptr, std::uint32_t /*exposure_us*/,
                                std::uint32_t /*gain*/, std::uint32_t pixel_format) {
   auto* self = static_cast<SimulatedGigeCamera*>(self_ptr);
@@ -136,6 +190,7 @@ void SimulatedGigeCamera::fill(void* buffer_ptr, void* self_ptr, std::uint32_t /
   const int height = arv_buffer_get_image_height(buffer);
   auto* data = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)));
   if (data == nullptr || width <= 0 || height <= 0) return;
+  self->stamp_exposure(buffer);
   try {
     self->source_(arv_buffer_get_frame_id(buffer), data, width, height,
                   static_cast<std::size_t>(width));

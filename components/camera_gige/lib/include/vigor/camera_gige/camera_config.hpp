@@ -38,6 +38,11 @@ struct CameraConfig {
   double frame_timeout_s = 2.0;  // free running and no frame for this long: camera is gone
   double reconnect_interval_s = 1.0;
   double clock_window_s = 10.0;  // sliding window of the camera-to-host clock offset estimate
+  // How a frame's host stamp is made from the camera's timestamp: "estimated" (the camera's
+  // clock runs free: mapped to host time by ClockOffsetEstimator) or "device" (the camera's
+  // clock already is this host's system clock, PTP-synchronised or simulated on this host: the
+  // timestamp is taken as it is, so cameras exposed together carry equal stamps).
+  std::string timestamp = "estimated";
 };
 
 // Declares every field as a parameter ("<prefix>device", "<prefix>roi.width", ...) bound to

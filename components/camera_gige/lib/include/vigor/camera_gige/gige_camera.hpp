@@ -41,6 +41,11 @@ struct CaptureStatistics {
   std::uint64_t reconnects = 0;    // times the camera was reopened after a loss
   double frames_per_second = 0.0;  // delivered frames per second, over the last second or so
   bool connected = false;
+  // Smallest (receive - camera timestamp) over capture.clock_window_s, in ns: the clock offset
+  // plus the shortest exposure-to-arrival delay. With capture.timestamp = device it is that
+  // delay alone; seconds or negative mean the camera's clock is not this host's.
+  std::int64_t clock_offset_ns = 0;
+  bool has_clock_offset = false;
 };
 
 struct DeviceInfo {

@@ -1,7 +1,10 @@
 #pragma once
 // A GigE Vision camera on this host, served by Aravis' ArvGvFakeCamera (the real GVCP/GVSP
 // protocol on UDP port 3956 of `address`), whose frames come from a FrameSource: the diagonal
-// ramp test pattern by default, or (gige_sim --cell) the scene renderer's view of the cell.
+// ramp test pattern by default, or (gige_sim --cell, source=rig) the scene renderer's view of
+// the cell. Free running, each frame is stamped with its exposure instant: the multiple of the
+// frame period on this host's system clock that it was made for (one grid for every camera at
+// that rate, as a hardware trigger gives).
 
 #include <atomic>
 #include <cstddef>
@@ -50,6 +53,8 @@ class SimulatedGigeCamera {
  private:
   static void fill(void* buffer, void* self, std::uint32_t exposure_us, std::uint32_t gain,
                    std::uint32_t pixel_format);
+  // Sets the buffer's timestamp to the exposure instant (see the definition).
+  void stamp_exposure(void* buffer) const;
 
   SimulatedCameraConfig config_;
   FrameSource source_;
