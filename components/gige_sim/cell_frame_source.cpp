@@ -184,7 +184,7 @@ void CellFrameSource::fill(std::uint8_t* data, int width, int height, std::size_
   ++rendered_;
 }
 
-void CellFrameSource::report(std::uint64_t frames_served) {
+void CellFrameSource::report(std::uint64_t frames_served, std::uint64_t exposures_skipped) {
   const auto now = Clock::now();
   const double dt = std::chrono::duration<double>(now - last_report_).count();
   last_report_ = now;
@@ -197,6 +197,7 @@ void CellFrameSource::report(std::uint64_t frames_served) {
   }
   health_.set_stat("fps", dt > 0 ? static_cast<double>(frames_served - frames_at_report_) / dt : 0);
   health_.set_stat("frames", static_cast<double>(frames_served));
+  health_.set_stat("skipped", static_cast<double>(exposures_skipped));
   frames_at_report_ = frames_served;
   const sim_camera::JointInbox::Status joints = joints_.status();
   health_.set_stat("rejected_joint_states", static_cast<double>(joints.rejected));

@@ -69,8 +69,8 @@ class CellFrameSource {
 
   // Valid while this object lives. Until the first joint state every frame is black.
   FrameSource frame_source();
-  // Heartbeat with fps and render_ms; call about once a second.
-  void report(std::uint64_t frames_served);
+  // Heartbeat with fps, render_ms and the exposures skipped; call about once a second.
+  void report(std::uint64_t frames_served, std::uint64_t exposures_skipped);
   // "the eye-in-hand view" or "rig camera left", for the start-up line.
   std::string describe() const;
 

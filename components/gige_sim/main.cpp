@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     auto next_beat = std::chrono::steady_clock::now();
     while (!g_stop) {
       if (cell_source && std::chrono::steady_clock::now() >= next_beat) {
-        cell_source->report(camera.frames_rendered());
+        cell_source->report(camera.frames_rendered(), camera.exposures_skipped());
         next_beat += std::chrono::seconds(1);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));

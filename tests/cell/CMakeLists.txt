@@ -24,3 +24,12 @@ vigor_add_gtest(test_fixed_stereo_cell SOURCES test_fixed_stereo_cell.cpp
   LABELS integration safety TIMEOUT 400 RUN_SERIAL)
 add_dependencies(test_fixed_stereo_cell vigor robot_sim robot_gateway stereo_sim marker_tracker
   ibvs_servo fixed_stereo_demo)
+
+# The same experiment with the rig behind GigE Vision (cell-fixed-stereo-gige.yaml), in a network
+# namespace of the test's own whose lo carries 127.0.0.2 and 127.0.0.3 (root, else skipped).
+vigor_add_gtest(test_fixed_stereo_gige_cell SOURCES test_fixed_stereo_gige_cell.cpp
+  DEPS vigor_operator_tool vigor_runtime vigor_runtime_process vigor_test_support
+       nlohmann_json::nlohmann_json
+  LABELS integration TIMEOUT 400 RUN_SERIAL)
+add_dependencies(test_fixed_stereo_gige_cell vigor robot_sim robot_gateway gige_sim camera_gige
+  marker_tracker ibvs_servo fixed_stereo_demo vigor_record)

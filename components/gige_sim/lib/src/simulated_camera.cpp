@@ -162,7 +162,7 @@ SimulatedGigeCamera::~SimulatedGigeCamera() {
 // same instant in every process of this host (and across hosts whose clocks PTP keeps together),
 // so two simulated cameras at one frame rate expose on one grid and stamp a pair alike, as a
 // hardware-triggered pair of PTP cameras does. Triggered frames keep the time of their trigger.
-void SimulatedGigeCamera::stamp_exposure(void* buffer_ptr) const {
+void SimulatedGigeCamera::stamp_exposure(void* buffer_ptr) {
   auto* buffer = static_cast<ArvBuffer*>(buffer_ptr);
   ArvFakeCamera* camera =
       arv_gv_fake_camera_get_fake_camera(static_cast<ArvGvFakeCamera*>(gv_fake_camera_));
@@ -176,7 +176,16 @@ void SimulatedGigeCamera::stamp_exposure(void* buffer_ptr) const {
   }
   const guint64 period_ns = static_cast<guint64>(period_us) * 1000;
   const guint64 woke_ns = arv_buffer_get_timestamp(buffer);
-  arv_buffer_set_timestamp(buffer, woke_ns - woke_ns % period_ns);
+  const guint64 exposure_ns = woke_ns - woke_ns % period_ns;
+  arv_buffer_set_timestamp(buffer, exposure_ns);
+  // A frame that took longer than the period (its fill, on a busy host) makes the fake camera
+  // miss the next instants: counted, since the other camera of a pair exposes at them alone. A
+  // gap of a second or more is the acquisition stopped and started again, not a skip.
+  if (last_exposure_ns_ != 0 && exposure_ns > last_exposure_ns_ + period_ns &&
+      exposure_ns < last_exposure_ns_ + 1'000'000'000) {
+    exposures_skipped_.fetch_add((exposure_ns - last_exposure_ns_) / period_ns - 1);
+  }
+  last_exposure_ns_ = exposure_ns;
 }
 
 void SimulatedGigeCamera::fill(void* buffer_ptr, void* self_ptr, std::uint32_t /*exposure_us*/,

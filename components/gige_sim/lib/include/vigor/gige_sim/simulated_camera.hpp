@@ -49,17 +49,23 @@ class SimulatedGigeCamera {
 
   const SimulatedCameraConfig& config() const { return config_; }
   std::uint64_t frames_rendered() const { return frames_rendered_.load(); }
+  // Free running: instants of the exposure grid with no frame (the previous frame took longer
+  // than the period to fill and send).
+  std::uint64_t exposures_skipped() const { return exposures_skipped_.load(); }
 
  private:
   static void fill(void* buffer, void* self, std::uint32_t exposure_us, std::uint32_t gain,
                    std::uint32_t pixel_format);
-  // Sets the buffer's timestamp to the exposure instant (see the definition).
-  void stamp_exposure(void* buffer) const;
+  // Sets the buffer's timestamp to the exposure instant (see the definition). The fake camera's
+  // thread alone.
+  void stamp_exposure(void* buffer);
 
   SimulatedCameraConfig config_;
   FrameSource source_;
   void* gv_fake_camera_ = nullptr;  // ArvGvFakeCamera*, kept out of this header
   std::atomic<std::uint64_t> frames_rendered_{0};
+  std::atomic<std::uint64_t> exposures_skipped_{0};
+  std::uint64_t last_exposure_ns_ = 0;  // stamp_exposure() alone
 };
 
 }  // namespace vigor::gige_sim
