@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    std::cout << "gige_sim: stopped after " << camera.frames_rendered() << " frames" << std::endl;
+    std::cout << "gige_sim: stopped after " << camera.frames_rendered() << " frames, "
+              << camera.exposures_skipped() << " exposures skipped" << std::endl;
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
