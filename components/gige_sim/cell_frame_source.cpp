@@ -89,10 +89,16 @@ std::string chosen_source(const std::string& config_file, const std::vector<std:
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos) continue;
-    YAML::Node key = YAML::Load(o.substr(0, eq));
-    if (!key.IsScalar() || key.as<std::string>() != "source") continue;
-    const YAML::Node value = YAML::Load(o.substr(eq + 1));
-    from_set = value.IsScalar() ? value.as<std::string>() : o.substr(eq + 1);
+    // Read as Parameters::set_override reads it (the value as YAML: source='rig' too); what
+    // it refuses, it refuses later with the key named.
+    try {
+      const YAML::Node key = YAML::Load(o.substr(0, eq));
+      if (!key.IsScalar() || key.as<std::string>() != "source") continue;
+      const YAML::Node value = YAML::Load(o.substr(eq + 1));
+      from_set = value.IsScalar() ? value.as<std::string>() : o.substr(eq + 1);
+    } catch (const YAML::Exception&) {
+      continue;
+    }
   }
   if (from_set) {
     if (cell_flag && *from_set != "cell") {

@@ -64,12 +64,14 @@ bool gvcp_port_taken(const std::string& address) {
   return false;
 }
 
-// Whether an interface of this host has `address` as its own. Linux routes all of 127.0.0.0/8
-// to lo, but only 127.0.0.1 is lo's address unless more are added, and the fake camera binds an
-// interface's address (Aravis 0.8.26 looks the interface up by it).
+// Whether an interface of this host has `address` as its own (Aravis' own check fails without
+// saying why). Linux routes all of 127.0.0.0/8 to lo, but only 127.0.0.1 is lo's address unless
+// more are added, and the fake camera binds an interface's address (Aravis 0.8.26 looks the
+// interface up by it).
 bool interface_has_address(const std::string& address) {
   in_addr wanted{};
-  if (inet_pton(AF_INET, address.c_str(), &wanted) != 1) return false;
+  // Not an IPv4 address: an interface name ("lo"), which Aravis looks up itself.
+  if (inet_pton(AF_INET, address.c_str(), &wanted) != 1) return true;
   ifaddrs* list = nullptr;
   if (getifaddrs(&list) != 0) return true;  // cannot tell: let Aravis decide
   bool found = false;
