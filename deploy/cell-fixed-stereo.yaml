@@ -27,7 +27,7 @@ processes:
     command: stereo_sim
     restart: on-failure
     args: [--config, "${LAUNCH_DIR}/config/fixed-stereo-cell.yaml",
-           --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
+           --set, "model_file=${LAUNCH_DIR}/models/hull_block.obj",
            --set, "patches_file=${LAUNCH_DIR}/models/effector_patches.yaml",
            --set, rate_hz=25, --set, latency_ms=20]
   - name: marker_tracker

@@ -82,7 +82,7 @@ class Cell {
            "move.speed_fraction=0.05"});
     std::vector<std::string> sim = {test::bin("stereo_sim"), "--domain", domain_, "--config",
                                     d + "/config/fixed-stereo-cell.yaml", "--set",
-                                    "model_file=" + d + "/models/ship_part.obj", "--set",
+                                    "model_file=" + d + "/models/hull_block.obj", "--set",
                                     "patches_file=" + d + "/models/effector_patches.yaml"};
     for (const auto& o : stereo_sim_overrides) {
       sim.push_back("--set");
@@ -190,7 +190,7 @@ TEST(FixedStereoCell, ThreePatchesAreEnoughAndGlintsNeverBecomePatches) {
   truth_config.declare(p);
   p.load_file(source_dir() + "/deploy/config/fixed-stereo-cell.yaml");
   p.set_override(("patches_file=" + source_dir() + "/deploy/models/effector_patches.yaml").c_str());
-  p.set_override(("model_file=" + source_dir() + "/deploy/models/ship_part.obj").c_str());
+  p.set_override(("model_file=" + source_dir() + "/deploy/models/hull_block.obj").c_str());
   const auto truth = sim_camera::RigView::from_config(truth_config);
   std::mutex mutex;
   double worst_px = 0;

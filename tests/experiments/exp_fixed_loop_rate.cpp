@@ -52,7 +52,7 @@ json run_rate(double camera_hz, double duration_s, int domain, unsigned seed) {
   start({test::bin("robot_gateway"), "--domain", dom, "--set", "controller.port=" + port, "--set",
          "screw.frame_id=base"});
   start({test::bin("stereo_sim"), "--domain", dom, "--config", d + "/config/fixed-stereo-cell.yaml",
-         "--set", "model_file=" + d + "/models/ship_part.obj", "--set", patches, "--set",
+         "--set", "model_file=" + d + "/models/hull_block.obj", "--set", patches, "--set",
          "prerender=true", "--set", "rate_hz=" + std::to_string(camera_hz), "--set",
          "render.seed=" + std::to_string(seed)});
   start({test::bin("marker_tracker"), "--domain", dom, "--set", calibration, "--set", patches});

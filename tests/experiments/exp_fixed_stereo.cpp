@@ -40,7 +40,7 @@ sim_camera::RigViewConfig rig_config(const ExperimentOptions& o) {
   runtime::Parameters p("fixed stereo experiment");
   c.declare(p);
   p.load_file(source_path("deploy/config/fixed-stereo-cell.yaml"));
-  p.set_override(("model_file=" + source_path("deploy/models/ship_part.obj")).c_str());
+  p.set_override(("model_file=" + source_path("deploy/models/hull_block.obj")).c_str());
   p.set_override(("patches_file=" + source_path("deploy/models/effector_patches.yaml")).c_str());
   p.set_override(("render.seed=" + std::to_string(seed_of(o))).c_str());
   p.set_override(("render.noise_sigma=" + std::to_string(o.parameter("noise_sigma"))).c_str());
