@@ -28,6 +28,7 @@ processes:
     restart: on-failure
     args: [--config, "${LAUNCH_DIR}/config/fixed-stereo-cell.yaml",
            --set, "model_file=${LAUNCH_DIR}/models/hull_block.obj",
+           --set, "targets_file=${LAUNCH_DIR}/models/workpiece_targets.yaml",
            --set, "patches_file=${LAUNCH_DIR}/models/effector_patches.yaml",
            --set, rate_hz=25, --set, latency_ms=20]
   - name: marker_tracker

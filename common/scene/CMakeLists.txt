@@ -15,5 +15,6 @@ vigor_add_library(vigor_scene
     src/renderer.cpp
     src/background.cpp
     src/chessboard.cpp
+    src/planar_target.cpp
   PUBLIC_DEPS vigor_geometry Eigen3::Eigen ${OpenCV_LIBS}
   DEPS spdlog::spdlog)

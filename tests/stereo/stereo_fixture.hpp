@@ -14,7 +14,7 @@ inline std::string source_path(const std::string& relative) {
 }
 
 // The committed fixed-stereo cell (deploy/config/fixed-stereo-cell.yaml): the rig, the hull
-// block where the cell puts it, the effector's patches.
+// block where the cell puts it, its coded targets, the effector's patches.
 inline sim_camera::RigViewConfig rig_config(std::initializer_list<const char*> overrides = {}) {
   sim_camera::RigViewConfig c;
   runtime::Parameters p("test");
@@ -22,6 +22,7 @@ inline sim_camera::RigViewConfig rig_config(std::initializer_list<const char*> o
   p.load_file(source_path("deploy/config/fixed-stereo-cell.yaml"));
   p.set_override(("model_file=" + source_path("deploy/models/hull_block.obj")).c_str());
   p.set_override(("patches_file=" + source_path("deploy/models/effector_patches.yaml")).c_str());
+  p.set_override(("targets_file=" + source_path("deploy/models/workpiece_targets.yaml")).c_str());
   for (const char* o : overrides) p.set_override(o);
   return c;
 }

@@ -6,6 +6,7 @@
 
 #include "stereo_fixture.hpp"
 #include "vigor/marker_tracker/blob_detector.hpp"
+#include "vigor/scene/bsp.hpp"
 
 namespace vigor::stereo {
 namespace {
@@ -52,6 +53,28 @@ TEST(RigView, DrawsEveryPatchWhereTheKinematicsPutIt) {
     }
     // The two glints are there too, and are not patches.
     EXPECT_EQ(blobs.size(), truth.size() + 2) << view.camera(c).name;
+  }
+}
+
+TEST(RigView, TheWorkpieceHidesNoPatchFromEitherCamera) {
+  // The renderer draws the effector over the part whatever stands between them; the cell's
+  // geometry must make that true: no face of the block crosses a camera's ray to a patch.
+  const auto config = rig_config();
+  const auto view = sim_camera::RigView::from_config(config);
+  const scene::Model block = scene::load_obj(config.model_file);
+  const auto arm = kinematics::rx90_model();
+  for (const auto& q : {kinematics::rx90_ready_joints(), working_pose()}) {
+    const Eigen::Isometry3d part_from_flange =
+        view.base_from_part().inverse() * arm.base_from_flange(q);
+    for (std::size_t c = 0; c < view.camera_count(); ++c) {
+      const Eigen::Vector3d eye =
+          view.base_from_part().inverse() * view.camera(c).base_from_camera.translation();
+      for (std::size_t k = 0; k < view.patches().size(); ++k) {
+        EXPECT_FALSE(scene::segment_crosses_model(block, eye,
+                                                  part_from_flange * view.patches().positions[k]))
+            << "patch " << k + 1 << " hidden from " << view.camera(c).name;
+      }
+    }
   }
 }
 

@@ -147,4 +147,40 @@ void clip_to_rectangle(std::vector<Eigen::Vector2d>& polygon, double x0, double 
   }
 }
 
+void clip_to_convex(std::vector<Eigen::Vector2d>& polygon,
+                    const std::vector<Eigen::Vector2d>& window) {
+  const size_t sides = window.size();
+  double area2 = 0;
+  for (size_t i = 0; i < sides; ++i) {
+    const Eigen::Vector2d& p = window[i];
+    const Eigen::Vector2d& q = window[(i + 1) % sides];
+    area2 += p.x() * q.y() - q.x() * p.y();
+  }
+  if (sides < 3 || area2 == 0) {
+    polygon.clear();
+    return;
+  }
+  const double orientation = area2 > 0 ? 1 : -1;
+  std::vector<Eigen::Vector2d> out;
+  for (size_t i = 0; i < sides && !polygon.empty(); ++i) {
+    const Eigen::Vector2d& a = window[i];
+    const Eigen::Vector2d edge = window[(i + 1) % sides] - a;
+    // > 0 on the window's inner side of this edge
+    auto side = [&](const Eigen::Vector2d& p) {
+      return orientation * (edge.x() * (p.y() - a.y()) - edge.y() * (p.x() - a.x()));
+    };
+    out.clear();
+    const size_t count = polygon.size();
+    for (size_t k = 0; k < count; ++k) {
+      const Eigen::Vector2d& p = polygon[k];
+      const Eigen::Vector2d& q = polygon[(k + 1) % count];
+      const double sp = side(p), sq = side(q);
+      if (sp >= 0) out.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) out.push_back(p + sp / (sp - sq) * (q - p));
+    }
+    polygon.swap(out);
+  }
+  if (polygon.size() < 3) polygon.clear();
+}
+
 }  // namespace vigor::scene::detail

@@ -42,4 +42,9 @@ void split_convex(const LabelledPolygon& polygon, const Eigen::Vector4d& plane, 
 // Clips a convex 2-D polygon to the rectangle [x0, x1] x [y0, y1] (Sutherland-Hodgman).
 void clip_to_rectangle(std::vector<Eigen::Vector2d>& polygon, double x0, double y0, double x1, double y1);
 
+// Clips a convex 2-D polygon to a convex 2-D polygon `window` of either orientation
+// (Sutherland-Hodgman); empty if they do not overlap.
+void clip_to_convex(std::vector<Eigen::Vector2d>& polygon,
+                    const std::vector<Eigen::Vector2d>& window);
+
 }  // namespace vigor::scene::detail

@@ -6,6 +6,7 @@
 #include "background.hpp"
 #include "canvas.hpp"
 #include "manufacturing_error.hpp"
+#include "planar_target.hpp"
 
 namespace vigor::scene {
 
@@ -26,19 +27,55 @@ struct SceneRenderer::Impl {
     light = opts.light_in_object.normalized();
   }
 
+  double shade(const Eigen::Vector3d& normal, double surface_albedo) const {
+    return surface_albedo * (options.ambient + options.diffuse * std::max(0.0, normal.dot(light)));
+  }
+
+  // The targets that face the camera, projected; those on a face listed under it, the others
+  // under -1.
+  void project_targets(const std::vector<PlanarTarget>& targets,
+                       const Eigen::Isometry3d& camera_from_object) {
+    projected.clear();
+    on_face.assign(model.faces.size(), {});
+    loose.clear();
+    const double tolerance = 1e-3 + options.manufacturing_error;
+    for (const auto& t : targets) {
+      const Eigen::Vector3d n = t.normal.normalized();
+      auto p = detail::project_target(t, camera_from_object, pipeline.pinhole(),
+                                      shade(n, t.white_albedo), shade(n, t.black_albedo));
+      if (!p) continue;
+      const int face = detail::face_of_target(model, t, tolerance);
+      (face >= 0 ? on_face[face] : loose).push_back(projected.size());
+      projected.push_back(std::move(*p));
+    }
+  }
+
   void draw_model(const Eigen::Isometry3d& camera_from_object) {
     const Eigen::Vector3d eye = camera_from_object.inverse().translation();
     std::vector<Eigen::Vector3d> points;
+    std::vector<Eigen::Vector2d> window;
     for (int index : tree.back_to_front(eye)) {  // painter's order
       const Fragment& fragment = tree.fragments()[index];
       const Eigen::Vector4d& plane = model.faces[fragment.face].plane;
       const double facing = plane.head<3>().dot(eye) + plane[3] >= 0 ? 1.0 : -1.0;
-      const double lambert = std::max(0.0, facing * plane.head<3>().dot(light));
-      const double grey = albedo[fragment.face] * (options.ambient + options.diffuse * lambert);
+      const double grey = shade(facing * plane.head<3>(), albedo[fragment.face]);
       points.clear();
       for (const auto& p : fragment.points) points.push_back(camera_from_object * p);
       pipeline.fill_polygon(points, grey);
+      // The targets printed on this face, clipped to the fragment: what is drawn later (nearer)
+      // covers them as it covers the fragment.
+      const auto& printed = on_face[fragment.face];
+      if (printed.empty()) continue;
+      window.clear();
+      bool in_front = true;
+      for (const auto& p : points) {
+        in_front = in_front && p.z() > 1e-3;
+        window.push_back(pipeline.pinhole().project(p));
+      }
+      if (!in_front) continue;  // the camera is among the faces: no target view worth drawing
+      for (std::size_t t : printed) detail::draw_target(pipeline, projected[t], &window);
     }
+    for (std::size_t t : loose) detail::draw_target(pipeline, projected[t]);
   }
 
   void draw_occluder() {
@@ -73,6 +110,9 @@ struct SceneRenderer::Impl {
   Eigen::Vector2d occluder_center;
   double occluder_aspect = 1;
   Eigen::Vector3d light;
+  std::vector<detail::ProjectedTarget> projected;  // this frame's targets
+  std::vector<std::vector<std::size_t>> on_face;   // per face: indices into projected
+  std::vector<std::size_t> loose;                  // on no face: drawn over the model
 };
 
 SceneRenderer::SceneRenderer(const Model& model, const geometry::CameraModel& camera, RenderOptions options)
@@ -81,8 +121,11 @@ SceneRenderer::~SceneRenderer() = default;
 SceneRenderer::SceneRenderer(SceneRenderer&&) noexcept = default;
 SceneRenderer& SceneRenderer::operator=(SceneRenderer&&) noexcept = default;
 
-RenderedFrame SceneRenderer::render(const Eigen::Isometry3d& camera_from_object, const std::vector<BrightDisk>& disks) {
+RenderedFrame SceneRenderer::render(const Eigen::Isometry3d& camera_from_object,
+                                    const std::vector<BrightDisk>& disks,
+                                    const std::vector<PlanarTarget>& targets) {
   Impl& r = *impl_;
+  r.project_targets(targets, camera_from_object);
   r.draw_model(camera_from_object);
   for (const auto& disk : disks) r.pipeline.fill_disk(disk.center_in_camera, disk.radius, disk.grey);
   r.draw_occluder();

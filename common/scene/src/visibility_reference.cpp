@@ -30,6 +30,13 @@ bool crosses_face(const Model& model, const Face& face, const Eigen::Vector3d& e
 
 }  // namespace
 
+bool segment_crosses_model(const Model& model, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  for (const auto& face : model.faces) {
+    if (crosses_face(model, face, a, b)) return true;
+  }
+  return false;
+}
+
 std::vector<VisibleSegment> visible_segments_raycast(const Model& model, const Eigen::Isometry3d& camera_from_object,
                                                      double step, double near_plane) {
   const Eigen::Vector3d eye = camera_from_object.inverse().translation();

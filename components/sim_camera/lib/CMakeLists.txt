@@ -8,4 +8,6 @@ vigor_add_library(vigor_sim_camera
   DEPS spdlog::spdlog)
 target_compile_definitions(vigor_sim_camera PRIVATE
   VIGOR_DEFAULT_MODEL_FILE="${PROJECT_SOURCE_DIR}/deploy/models/ship_part.obj"
-  VIGOR_DEFAULT_PATCHES_FILE="${PROJECT_SOURCE_DIR}/deploy/models/effector_patches.yaml")
+  VIGOR_DEFAULT_RIG_MODEL_FILE="${PROJECT_SOURCE_DIR}/deploy/models/hull_block.obj"
+  VIGOR_DEFAULT_PATCHES_FILE="${PROJECT_SOURCE_DIR}/deploy/models/effector_patches.yaml"
+  VIGOR_DEFAULT_TARGETS_FILE="${PROJECT_SOURCE_DIR}/deploy/models/workpiece_targets.yaml")

@@ -93,6 +93,9 @@ class BspTree {
 std::vector<VisibleSegment> visible_segments_raycast(const Model& model,
                                                      const Eigen::Isometry3d& camera_from_object,
                                                      double step = 1e-4, double near_plane = 1e-3);
+// True if the open segment a -> b crosses a face of the model (b hidden from an eye at a, or a
+// from b); the ray-casting references' test, for truth checks such as a target's visibility.
+bool segment_crosses_model(const Model& model, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 // Back-face culling alone: a trackable edge is visible, whole, if one of its faces faces the eye
 // (a boundary edge if its face does). Wrong under self-occlusion; kept as the naive baseline.
 std::vector<VisibleSegment> visible_segments_backface_only(const Model& model,

@@ -2,7 +2,8 @@
 // Synthetic camera images of a model (the simulated cell): polygons shaded by a light, drawn in
 // the BSP's painter's order on a supersampled canvas, area-averaged (anti-aliased edges),
 // composited on a textured table, remapped through the lens distortion, blurred and noised.
-// Deterministic given the seed.
+// Flat coded targets printed on the faces are drawn with their face, so that what hides the face
+// hides them. Deterministic given the seed.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -38,6 +39,31 @@ struct BrightDisk {
   double grey = 250;
 };
 
+// A ring-coded target printed flat on the part (the photogrammetric targets of
+// vigor/stereo/coded_target.hpp; the proportions default to theirs): a dark backing disk, a
+// bright centre disk of `radius`, and a ring of `sectors` equal sectors between ring_inner and
+// ring_outer radii, sector k bright iff bit k of `code` is 1, sectors running counter-clockwise
+// about the normal from sector_origin(). Drawn as planar polygons (the disks as 48-gons) in true
+// perspective. A target whose centre lies on a face of the model
+// (within 1 mm plus the manufacturing error, normal within 2 deg) is drawn right after each
+// fragment of that face, clipped to it: exactly what hides the face hides it. Any other target
+// is drawn over the whole model. A target facing away from the camera is not drawn. Shaded like
+// a face: grey = albedo (ambient + diffuse max(0, n.l)).
+struct PlanarTarget {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();      // object frame, m
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();     // object frame, the printed side
+  double radius = 0.008;                                 // the centre disk's, m
+  std::uint32_t code = 0;                                // bit k: sector k
+  int sectors = 8;                                       // 1..32
+  double ring_inner = 2, ring_outer = 3, backing = 3.5;  // radii, in units of `radius`
+  double white_albedo = 0.7;  // printed white: 0.7 x the brightest face shade stays below the
+                              // 170 of the control patches' detector (blob_detector.hpp)
+  double black_albedo = 0.08;
+};
+// The unit direction in the target's plane where sector 0 starts (object frame): a fixed choice
+// of the renderer's, which no image shows (the detector reads the code cyclically).
+Eigen::Vector3d sector_origin(const PlanarTarget& target);
+
 struct RenderOptions {
   int supersampling = 3;                 // canvas pixels per image pixel, each way
   Eigen::Vector3d light_in_object = Eigen::Vector3d(0.3, -0.4, 1.0);  // towards the light
@@ -63,8 +89,11 @@ class SceneRenderer {
   SceneRenderer(SceneRenderer&&) noexcept;
   SceneRenderer& operator=(SceneRenderer&&) noexcept;
 
+  // The model with the targets printed on it, then the disks over everything (nearest the
+  // camera, in the order given).
   RenderedFrame render(const Eigen::Isometry3d& camera_from_object,
-                       const std::vector<BrightDisk>& disks = {});
+                       const std::vector<BrightDisk>& disks = {},
+                       const std::vector<PlanarTarget>& targets = {});
   // The rendered model (differs from the input when manufacturing_error > 0).
   const Model& rendered_model() const;
   const geometry::CameraModel& camera() const;
