@@ -1,7 +1,10 @@
-# The paper's fixed-stereo repeatability experiment (§4.1) on the cell of cell-fixed-stereo.yaml:
-# register the patches' image position, move away, arm, servo home in the images, report. Its
-# exit code is the launch's.
+# The paper's fixed-stereo experiment with the goal through the projective homography (§3.3-3.4,
+# §4.2) on the cell of cell-fixed-stereo.yaml: the reference pair at the taught pose, the robot
+# moved away, the workpiece set down elsewhere (a random rigid motion) and the rig swung on its
+# stand, the goal computed through H, the servo home; the final errors against the truth (the
+# taught pose carried by the workpiece's motion). Its exit code is the launch's.
 #   vigor launch deploy/cell-fixed-stereo.yaml deploy/demo-fixed-stereo.yaml
+# (deploy/demo-fixed-stereo-registered.yaml: the §4.1 experiment, a registered image position.)
 name: demo-fixed-stereo
 processes:
   - name: recorder     # keeps the run for diagnosis: vigor bag info / vigor play / vigor topic
@@ -15,3 +18,4 @@ processes:
     command: fixed_stereo_demo
     ready: started
     completes_launch: true
+    args: [--goal, transfer, --seed, "${VIGOR_DEMO_SEED:-1}"]

@@ -1,12 +1,20 @@
-// fixed_stereo_demo: the paper's fixed-stereo repeatability experiment (§4.1) as an operator
-// would run it on a live cell: register the current image position of the control patches
-// (TEACH), move the robot away, arm, let the image-based servo bring the patches back onto the
-// registered image points, then report the final image error (the servo's), the joint error per
-// joint and the flange's Cartesian error (from the robot's own joints). Exit 0 within tolerance.
+// fixed_stereo_demo: the paper's fixed-stereo experiments as an operator would run them on a live
+// cell.
+//   --goal transfer (§3.3-3.4, §4.2): goal_transfer takes the reference pair at the taught pose
+//     (TEACH), the robot moves away, the workpiece is set down elsewhere by a random rigid motion
+//     and the rig is re-pointed (the simulator's world changes: OP_SIM_DISPLACE), goal_transfer
+//     computes the goal through H (COMPUTE_GOAL), the gateway arms (its interlock requires the
+//     goal), the servo converges; the truth judges: the taught flange pose carried by the same
+//     rigid motion.
+//   --goal registered (§4.1): register the patches' current image position (ibvs_servo TEACH),
+//     move away, arm, servo back.
+// Reports the final image error (the servo's), the joint errors and the flange's Cartesian error
+// (from the robot's own joints). Exit 0 within tolerance.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <iostream>
+#include <random>
 #include <thread>
 
 #include "vigor/geometry/se3.hpp"
@@ -29,7 +37,9 @@ int main(int argc, char** argv) {
   double settle_s = 1, timeout_s = 90, tolerance_px = 0.1, tolerance_mm = 1.0,
          tolerance_deg = 0.1, min_offset_mm = 40;
   int domain = -1;
-  std::string log_level = "info", name;
+  std::string log_level = "info", name, goal_mode = "transfer";
+  double part_shift_mm = 30, part_turn_deg = 6, repoint_deg = 3;
+  unsigned seed = 1;
   app.add_option("--offset-deg", offset_deg, "Joint offsets of the start from the taught pose, deg")
       ->expected(6)->capture_default_str();
   app.add_option("--settle", settle_s, "Seconds of tracking before teaching")->capture_default_str();
@@ -42,6 +52,25 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--min-offset-mm", min_offset_mm, "The start must be at least this far")
       ->capture_default_str();
+  app.add_option("--goal", goal_mode,
+                 "transfer: the goal through the projective homography after the workpiece moved "
+                 "(goal_transfer); registered: the patches' registered image position (ibvs_servo)")
+      ->check(CLI::IsMember({"transfer", "registered"}))
+      ->capture_default_str();
+  app.add_option("--part-shift-mm", part_shift_mm,
+                 "transfer: the workpiece is moved by up to this in x and y, mm")
+      ->check(CLI::Range(0.0, 200.0))
+      ->capture_default_str();
+  app.add_option("--part-turn-deg", part_turn_deg,
+                 "transfer: ... and turned about the vertical by up to this, deg")
+      ->check(CLI::Range(0.0, 45.0))
+      ->capture_default_str();
+  app.add_option("--repoint-deg", repoint_deg,
+                 "transfer: the rig is turned about the vertical through its fixation point by "
+                 "this after the reference (its calibration is not updated), deg")
+      ->check(CLI::Range(-30.0, 30.0))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "transfer: the workpiece's random motion")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id");
   app.add_option("--log-level", log_level, "Log level")->capture_default_str();
   app.add_option("--name", name, "Instance name (ignored; for vigor launch)");
@@ -58,28 +87,49 @@ int main(int argc, char** argv) {
              cell.stat("marker_tracker.right.visible") == 4;
     };
 
-    spdlog::info("step 1/4: wait for the cell: robot connected and disarmed, patches seen in both "
-                 "cameras");
+    const bool transfer = goal_mode == "transfer";
+    const int steps = transfer ? 6 : 4;
+    int step = 0;
+    auto announce = [&](const std::string& what) { spdlog::info("step {}/{}: {}", ++step, steps, what); };
+
+    announce("wait for the cell: robot connected and disarmed, patches seen in both cameras");
     if (!wait_until("robot connected and disarmed", 30, [&] {
           return cell.mode() == msg::ROBOT_DISARMED && cell.joints() && cell.command_readers() >= 3;
         }))
       return 1;
     if (!wait_until("marker_tracker sees the 4 patches in both cameras", 30, all_seen)) return 1;
+    if (transfer && !wait_until("goal_transfer is up", 30, [&] {
+          return cell.stat("goal_transfer.references_taken") >= 0;
+        }))
+      return 1;
     if (runtime::StopSignal::wait_for(std::chrono::milliseconds(static_cast<int>(settle_s * 1e3))))
       return 1;
     const JointVector q_target = *cell.joints();
 
-    spdlog::info("step 2/4: register the patches' image position (TEACH)");
-    cell.send(msg::OP_TEACH, "ibvs_servo");
-    if (!wait_until("ibvs_servo has the goal", 10, [&] { return cell.stat("ibvs_servo.has_goal") == 1; }))
-      return 1;
+    if (transfer) {
+      announce("the reference pair at the taught pose: workpiece targets and effector (TEACH)");
+      const double before = cell.stat("goal_transfer.references_taken");
+      cell.send(msg::OP_TEACH, "goal_transfer");
+      if (!wait_until("goal_transfer took the reference", 20, [&] {
+            return cell.stat("goal_transfer.references_taken") > before;
+          })) {
+        spdlog::error("goal_transfer: {}", cell.message("goal_transfer"));
+        return 1;
+      }
+    } else {
+      announce("register the patches' image position (TEACH)");
+      cell.send(msg::OP_TEACH, "ibvs_servo");
+      if (!wait_until("ibvs_servo has the goal", 10,
+                      [&] { return cell.stat("ibvs_servo.has_goal") == 1; }))
+        return 1;
+    }
 
     JointVector q_start = q_target;
     for (int i = 0; i < 6; ++i) q_start(i) += offset_deg[static_cast<std::size_t>(i)] * M_PI / 180.0;
     const double away_mm =
         (arm.base_from_flange(q_start).translation() - arm.base_from_flange(q_target).translation())
             .norm() * 1e3;
-    spdlog::info("step 3/4: move the robot away, {:.1f} mm from the registered pose", away_mm);
+    announce(fmt::format("move the robot away, {:.1f} mm from the taught pose", away_mm));
     if (away_mm < min_offset_mm) {
       spdlog::error("the start is too close (need {} mm)", min_offset_mm);
       return 2;
@@ -88,14 +138,75 @@ int main(int argc, char** argv) {
     if (!wait_until("move-to started", 5, [&] { return cell.mode() == msg::ROBOT_MOVING; })) return 1;
     if (!wait_until("move-to finished", 60, [&] { return cell.mode() == msg::ROBOT_DISARMED; })) return 1;
     if (!wait_until("the patches seen at the start", 10, all_seen)) return 1;
+
+    // Where the flange must end: the taught pose carried by the workpiece's motion.
+    Eigen::Isometry3d goal_flange = arm.base_from_flange(q_target);
+    double goal_sigma_px = 0;
+    if (transfer) {
+      std::mt19937 rng(seed);
+      std::uniform_real_distribution<double> u(-1, 1);
+      // About a point under the taught flange, on the table: a part set down a little elsewhere.
+      Eigen::Vector3d pivot = goal_flange.translation();
+      pivot.z() = 0;
+      Eigen::Isometry3d part = Eigen::Isometry3d::Identity();
+      part.translate(pivot + Eigen::Vector3d(u(rng), u(rng), 0) * part_shift_mm * 1e-3);
+      part.rotate(Eigen::AngleAxisd(u(rng) * part_turn_deg * M_PI / 180, Eigen::Vector3d::UnitZ()));
+      part.translate(-pivot);
+      // The rig swung on its stand: turned about the vertical through the point it watches.
+      const Eigen::Vector3d look_at(0.5, 0, 0.2);
+      Eigen::Isometry3d rig = Eigen::Isometry3d::Identity();
+      rig.translate(look_at);
+      rig.rotate(Eigen::AngleAxisd(repoint_deg * M_PI / 180, Eigen::Vector3d::UnitZ()));
+      rig.translate(-look_at);
+      goal_flange = part * goal_flange;
+      announce(fmt::format("the workpiece moved by {:.1f} mm and {:.2f} deg, the rig turned by "
+                           "{:.1f} deg",
+                           (goal_flange.translation() - arm.base_from_flange(q_target).translation())
+                                   .norm() * 1e3,
+                           Eigen::AngleAxisd(part.linear()).angle() * 180 / M_PI, repoint_deg));
+      auto displace = [&](const Eigen::Isometry3d& D, const std::string& what) {
+        const Eigen::Vector3d rv = Eigen::AngleAxisd(D.linear()).angle() *
+                                   Eigen::AngleAxisd(D.linear()).axis();
+        const double before = cell.stat("stereo_sim.displacements");
+        cell.send(msg::OP_SIM_DISPLACE, "stereo_sim",
+                  {D.translation().x(), D.translation().y(), D.translation().z(), rv.x(), rv.y(),
+                   rv.z()},
+                  what);
+        return wait_until("stereo_sim moved the " + what, 10,
+                          [&] { return cell.stat("stereo_sim.displacements") > before; });
+      };
+      if (!displace(part, "part") || (repoint_deg != 0 && !displace(rig, "rig"))) return 1;
+      if (runtime::StopSignal::wait_for(std::chrono::milliseconds(500))) return 1;
+
+      announce("the goal through H from the current pair (COMPUTE_GOAL)");
+      const double goals = cell.stat("goal_transfer.goals_computed");
+      const double refusals = cell.stat("goal_transfer.goals_refused");
+      cell.send(msg::OP_COMPUTE_GOAL, "goal_transfer");
+      if (!wait_until("goal_transfer computed the goal", 20, [&] {
+            return cell.stat("goal_transfer.goals_computed") > goals ||
+                   cell.stat("goal_transfer.goals_refused") > refusals;
+          }))
+        return 1;
+      if (cell.stat("goal_transfer.goal_ready") != 1) {
+        spdlog::error("no goal: {}", cell.message("goal_transfer"));
+        return 1;
+      }
+      goal_sigma_px = cell.stat("goal_transfer.goal_sigma_px");
+      if (!wait_until("ibvs_servo has the goal", 10,
+                      [&] { return cell.stat("ibvs_servo.has_goal") == 1; }))
+        return 1;
+    }
     // The servo's error reaches us in its heartbeat, once a second: the next one after the move.
     if (runtime::StopSignal::wait_for(std::chrono::milliseconds(1200))) return 1;
     const double start_px = cell.stat("ibvs_servo.error_rms_px");
 
-    spdlog::info("step 4/4: arm: the servo brings the patches back onto the registered image points");
+    announce("arm: the servo brings the patches onto the goal image points");
     const auto t0 = std::chrono::steady_clock::now();
     cell.send(msg::OP_ARM, "robot_gateway");
-    if (!wait_until("armed", 5, [&] { return cell.mode() == msg::ROBOT_ARMED; })) return 1;
+    if (!wait_until("armed", 5, [&] { return cell.mode() == msg::ROBOT_ARMED; })) {
+      spdlog::error("robot_gateway: {}", cell.message("robot_gateway"));
+      return 1;
+    }
     int converged_reads = 0;
     bool faulted = false;
     bool converged = wait_until("ibvs_servo converged", timeout_s, [&] {
@@ -113,24 +224,26 @@ int main(int argc, char** argv) {
     cell.send(msg::OP_DISARM, "robot_gateway");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     const JointVector q_final = *cell.joints();
-    const double joint_max_deg = (q_final - q_target).cwiseAbs().maxCoeff() * 180 / M_PI;
-    const double joint_rms_deg = (q_final - q_target).norm() / std::sqrt(6.0) * 180 / M_PI;
+    // The joints of the true goal, on the branch the robot is on.
+    const JointVector q_goal = arm.inverse_kinematics(goal_flange, q_final).value_or(q_target);
+    const double joint_max_deg = (q_final - q_goal).cwiseAbs().maxCoeff() * 180 / M_PI;
+    const double joint_rms_deg = (q_final - q_goal).norm() / std::sqrt(6.0) * 180 / M_PI;
     const double cartesian_mm =
-        (arm.base_from_flange(q_final).translation() - arm.base_from_flange(q_target).translation())
-            .norm() * 1e3;
-    std::cout << "{\"experiment\":\"fixed_stereo_demo\",\"converged\":"
-              << (converged ? "true" : "false") << ",\"seconds\":" << seconds
+        (arm.base_from_flange(q_final).translation() - goal_flange.translation()).norm() * 1e3;
+    std::cout << "{\"experiment\":\"fixed_stereo_demo\",\"goal\":\"" << goal_mode
+              << "\",\"converged\":" << (converged ? "true" : "false") << ",\"seconds\":" << seconds
               << ",\"start_offset_mm\":" << away_mm << ",\"start_error_px\":" << start_px
-              << ",\"final_error_px\":" << final_px << ",\"joint_error_max_deg\":" << joint_max_deg
+              << ",\"final_error_px\":" << final_px << ",\"goal_sigma_px\":" << goal_sigma_px
+              << ",\"joint_error_max_deg\":" << joint_max_deg
               << ",\"joint_error_rms_deg\":" << joint_rms_deg
               << ",\"cartesian_error_mm\":" << cartesian_mm << "}" << std::endl;
     const bool ok = converged && final_px <= tolerance_px && cartesian_mm <= tolerance_mm &&
                     joint_max_deg <= tolerance_deg;
     spdlog::info("{}: after {:.1f} s the image error is {:.4f} px rms, the joints {:.4f} deg "
-                 "(largest) from the registered pose, the flange {:.3f} mm (tolerance {} px, {} "
-                 "deg, {} mm)",
-                 ok ? "CONVERGED" : "FAILED", seconds, final_px, joint_max_deg, cartesian_mm,
-                 tolerance_px, tolerance_deg, tolerance_mm);
+                 "(largest) from the {} pose, the flange {:.3f} mm (tolerance {} px, {} deg, {} mm)",
+                 ok ? "CONVERGED" : "FAILED", seconds, final_px, joint_max_deg,
+                 transfer ? "true goal" : "registered", cartesian_mm, tolerance_px, tolerance_deg,
+                 tolerance_mm);
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());

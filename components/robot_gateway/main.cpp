@@ -38,7 +38,7 @@ struct GatewayConfig {
     p.declare("arm.interlocks", interlocks, "",
               "component.stat, comma-separated: each must be 1 in that component's heartbeat to "
               "arm, and a stop is latched when one falls while armed (e.g. "
-              "goal_transfer.goal_ready); empty: none");
+              "goal_transfer.goal_ready); empty or none: none");
     p.declare("arm.interlock_max_age_ms", interlock_max_age_ms, 3000.0,
               "an interlock's heartbeat older than this fails it", {100.0, 60000.0});
   }

@@ -4,7 +4,9 @@
 // CameraPublisher each (camera/<name>/frame, /image, /info).
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
@@ -99,6 +101,9 @@ class StereoSim {
                                                ctx_.health().set(msg::HEALTH_CRITICAL,
                                                                  "rendering failed: " + what);
                                              });
+    command_sub_ = std::make_unique<runtime::Subscriber<msg::OperatorCommand>>(
+        ctx.participant(), "operator/command", runtime::QosKind::kEvent,
+        [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); });
     ctx.every(std::chrono::seconds(1), [this] { report(); });
     const auto& k = view_.camera(0).intrinsics;
     spdlog::info(
@@ -108,6 +113,7 @@ class StereoSim {
   }
 
   ~StereoSim() {
+    command_sub_.reset();
     clock_.reset();
     delay_line_.stop();
   }
@@ -115,6 +121,62 @@ class StereoSim {
   StereoSim& operator=(const StereoSim&) = delete;
 
  private:
+  // The simulated world changes (OP_SIM_DISPLACE): applied by the render thread at its next
+  // exposure, which alone touches the view.
+  void on_command(const msg::OperatorCommand& m) {
+    if (m.action() != msg::OP_SIM_DISPLACE) return;
+    const std::string target = m.target().to_string();
+    if (!target.empty() && target != ctx_.name()) return;
+    const std::string what = m.text().to_string();
+    const auto& v = m.values();
+    std::string why;
+    if (what != "part" && what != "rig" && what != "left" && what != "right") {
+      why = "text must be part, rig, left or right, got '" + what + "'";
+    } else if (v.size() != 6) {
+      why = "values must be tx ty tz rx ry rz";
+    } else {
+      for (double x : v) {
+        if (!std::isfinite(x)) why = "values must be finite";
+      }
+      if (why.empty() && (Eigen::Vector3d(v[0], v[1], v[2]).norm() > 2 ||
+                          Eigen::Vector3d(v[3], v[4], v[5]).norm() > M_PI)) {
+        why = "a displacement of more than 2 m or pi rad";
+      }
+    }
+    if (!why.empty()) {
+      spdlog::warn("stereo_sim: OP_SIM_DISPLACE refused: {}", why);
+      return;
+    }
+    Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+    D.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    const Eigen::Vector3d rv(v[3], v[4], v[5]);
+    if (rv.norm() > 0) D.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
+    std::lock_guard lock(displace_mutex_);
+    pending_.emplace_back(what, D);
+  }
+
+  void apply_displacements() {
+    std::vector<std::pair<std::string, Eigen::Isometry3d>> todo;
+    {
+      std::lock_guard lock(displace_mutex_);
+      todo.swap(pending_);
+    }
+    for (const auto& [what, D] : todo) {
+      if (what == "part") {
+        view_.set_base_from_part(D * view_.base_from_part());
+      } else {
+        for (std::size_t i = 0; i < view_.camera_count(); ++i) {
+          if (what == "rig" || view_.camera(i).name == what) {
+            view_.set_base_from_camera(i, D * view_.camera(i).base_from_camera);
+          }
+        }
+      }
+      spdlog::info("stereo_sim: the {} moved by {:.1f} mm and {:.2f} deg (OP_SIM_DISPLACE)", what,
+                   D.translation().norm() * 1e3, Eigen::AngleAxisd(D.linear()).angle() * 180 / M_PI);
+      ++displacements_;
+    }
+  }
+
   void on_joint_state(const msg::JointState& m) {
     std::vector<std::string> names;
     for (const auto& n : m.name()) names.push_back(n.to_string());
@@ -134,6 +196,7 @@ class StereoSim {
   }
 
   void expose() {
+    apply_displacements();
     const std::optional<CellJoints> joints = joints_.latest();
     if (!joints) return;
     const kinematics::JointVector* q = &joints->q;
@@ -175,6 +238,7 @@ class StereoSim {
     h.set_stat("render_ms", render_ms);  // both cameras
     h.set_stat("latency_ms", config_.latency_ms);
     h.set_stat("patches_hidden", static_cast<double>(hidden));
+    h.set_stat("displacements", static_cast<double>(displacements_.load()));
     h.set_stat("frames", static_cast<double>(cameras_.front()->counters().frames));
     for (auto& c : cameras_) c->report(h);
     const JointInbox::Status joints = joints_.status();
@@ -193,6 +257,9 @@ class StereoSim {
   runtime::Context& ctx_;
   const StereoSimConfig& config_;
   RigView view_;  // the render thread's alone after construction
+  std::mutex displace_mutex_;
+  std::vector<std::pair<std::string, Eigen::Isometry3d>> pending_;  // displace_mutex_
+  std::atomic<std::uint64_t> displacements_{0};
   const Clock::duration period_, latency_;
   std::vector<std::unique_ptr<camera_publisher::CameraPublisher>> cameras_;
   std::optional<Clock::time_point> first_exposure_;  // render thread only
@@ -206,6 +273,7 @@ class StereoSim {
   std::size_t patches_hidden_ = 0;
 
   runtime::Subscriber<msg::JointState> joint_sub_;
+  std::unique_ptr<runtime::Subscriber<msg::OperatorCommand>> command_sub_;
   DelayLine<Exposure> delay_line_;
   std::unique_ptr<ExposureClock> clock_;  // last: stopped first
 };

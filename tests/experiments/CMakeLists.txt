@@ -67,6 +67,6 @@ add_dependencies(vigor_test_crash_recovery vigor_experiment)
 # The fixed-stereo experiments (exp_fixed_stereo.cpp): the rig, the patch tracker, the stereo
 # law and the gateway's screw mapping in one process.
 target_link_libraries(vigor_experiment PRIVATE vigor_sim_camera vigor_marker_tracker
-  vigor_ibvs_servo vigor_robot_gateway vigor_stereo)
+  vigor_ibvs_servo vigor_robot_gateway vigor_stereo vigor_goal_transfer vigor_projective)
 target_link_libraries(vigor_experiment PRIVATE vigor_operator_tool)
-add_dependencies(vigor_experiment stereo_sim marker_tracker ibvs_servo)
+add_dependencies(vigor_experiment stereo_sim marker_tracker ibvs_servo goal_transfer)

@@ -16,6 +16,7 @@ TEST(ArmInterlocks, ParsesComponentDotStatAndRefusesTheRest) {
   EXPECT_EQ(list[1].component, "a");
   EXPECT_EQ(list[1].stat, "b.c");
   EXPECT_TRUE(parse_interlocks("").empty());
+  EXPECT_TRUE(parse_interlocks("none").empty());
   EXPECT_THROW(parse_interlocks("goal_ready"), std::invalid_argument);
   EXPECT_THROW(parse_interlocks("goal_transfer."), std::invalid_argument);
 }

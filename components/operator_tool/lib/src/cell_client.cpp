@@ -36,13 +36,14 @@ CellClient::CellClient(runtime::Participant& p, std::string issuer)
               }) {}
 
 void CellClient::send(msg::OperatorAction action, const std::string& target,
-                      const std::vector<double>& values) {
+                      const std::vector<double>& values, const std::string& text) {
   msg::OperatorCommand c;
   c.header().stamp_ns(runtime::now_ns());
   c.header().seq(++seq_);
   c.target(target);
   c.action(action);
   c.values(values);
+  c.text(text);
   c.issuer(issuer_);
   commands_.publish(c);
 }

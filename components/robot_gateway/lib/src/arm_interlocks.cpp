@@ -8,6 +8,7 @@ namespace vigor::robot_gateway {
 
 std::vector<Interlock> parse_interlocks(const std::string& text) {
   std::vector<Interlock> out;
+  if (text == "none") return out;  // spelt out where an empty value would fall back to a default
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {

@@ -21,7 +21,7 @@ class CellClient {
   CellClient(runtime::Participant& p, std::string issuer);
 
   void send(msg::OperatorAction action, const std::string& target,
-            const std::vector<double>& values = {});
+            const std::vector<double>& values = {}, const std::string& text = "");
   std::optional<kinematics::JointVector> joints();
   std::optional<msg::RobotMode> mode();
   std::string stop_reason();

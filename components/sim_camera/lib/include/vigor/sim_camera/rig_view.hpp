@@ -62,6 +62,11 @@ class RigView {
   void set_base_from_part(const Eigen::Isometry3d& base_from_part) {
     base_from_part_ = base_from_part;
   }
+  // Where camera i truly is: moving it re-points the rig (or one camera of it) after its
+  // calibration, as a bumped stand or a re-aimed camera would.
+  void set_base_from_camera(std::size_t i, const Eigen::Isometry3d& base_from_camera) {
+    cameras_[i].base_from_camera = base_from_camera;
+  }
 
   // The truth, for tests and experiments (never for a detector): the image of each target's
   // centre in camera i, in layout order; nullopt unless the whole target faces the camera
