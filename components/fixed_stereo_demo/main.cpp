@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
                "and Cartesian errors. Exit 0 on convergence within tolerance.",
                "fixed_stereo_demo"};
   std::vector<double> offset_deg = {6, -4, 5, 8, -6, 10};
+  // The torch low over the seam between the block's stiffeners, its patches seen inside the
+  // spread of the workpiece's targets.
+  std::vector<double> work_joints = {0, -0.879804, -1.77224, 0, -0.489567, 0};
   double settle_s = 1, timeout_s = 90, tolerance_px = 0.1, tolerance_mm = 1.0,
          tolerance_deg = 0.1, min_offset_mm = 40;
   int domain = -1;
@@ -42,6 +45,10 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   app.add_option("--offset-deg", offset_deg, "Joint offsets of the start from the taught pose, deg")
       ->expected(6)->capture_default_str();
+  app.add_option("--work-joints", work_joints,
+                 "The working pose taught (rad); the robot is moved there first")
+      ->expected(6)
+      ->capture_default_str();
   app.add_option("--settle", settle_s, "Seconds of tracking before teaching")->capture_default_str();
   app.add_option("--timeout", timeout_s, "Seconds allowed for the servo to converge")
       ->capture_default_str();
@@ -88,7 +95,7 @@ int main(int argc, char** argv) {
     };
 
     const bool transfer = goal_mode == "transfer";
-    const int steps = transfer ? 6 : 4;
+    const int steps = transfer ? 7 : 5;
     int step = 0;
     auto announce = [&](const std::string& what) { spdlog::info("step {}/{}: {}", ++step, steps, what); };
 
@@ -102,6 +109,16 @@ int main(int argc, char** argv) {
           return cell.stat("goal_transfer.references_taken") >= 0;
         }))
       return 1;
+    JointVector q_work;
+    for (int i = 0; i < 6; ++i) q_work(i) = work_joints[static_cast<std::size_t>(i)];
+    announce("move to the working pose");
+    if ((*cell.joints() - q_work).cwiseAbs().maxCoeff() > 1e-3) {
+      cell.send(msg::OP_MOVE_TO, "robot_gateway", work_joints);
+      if (!wait_until("move-to started", 5, [&] { return cell.mode() == msg::ROBOT_MOVING; })) return 1;
+      if (!wait_until("move-to finished", 60, [&] { return cell.mode() == msg::ROBOT_DISARMED; }))
+        return 1;
+      if (!wait_until("the patches seen at the working pose", 10, all_seen)) return 1;
+    }
     if (runtime::StopSignal::wait_for(std::chrono::milliseconds(static_cast<int>(settle_s * 1e3))))
       return 1;
     const JointVector q_target = *cell.joints();

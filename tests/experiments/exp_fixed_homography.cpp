@@ -224,13 +224,13 @@ Judged judge(const sim_camera::RigView& view, const std::array<PixelsById, 2>& g
 }
 
 // The targets H may use, chosen in the reference left image: `well` spreads n of them over the
-// workpiece (farthest-point order from the one farthest from the effector), `poor` takes the n
-// nearest the one farthest from the effector. Empty when a poor set does not fit within
+// workpiece (farthest-point order from the one farthest from the effector), `poor` takes the
+// tightest n (a target and its n - 1 nearest). Empty when a poor set does not fit within
 // max_extent of the image.
 struct Subset {
   std::set<std::uint32_t> ids;
   bool goal_inside_hull = false;
-  double extent = 0;  // the larger side of its bounding box, fraction of the image's side
+  double extent = 0;  // its bounding box's area, fraction of the image's
 };
 
 Subset choose(const StereoObservation& ref, const StereoObservation& cur, std::size_t n, bool well,
@@ -268,10 +268,25 @@ Subset choose(const StereoObservation& ref, const StereoObservation& cur, std::s
       chosen.push_back(next);
     }
   } else {
-    std::sort(available.begin(), available.end(), [&](const auto& a, const auto& b) {
-      return (a.second - seed.second).norm() < (b.second - seed.second).norm();
-    });
-    chosen.assign(available.begin(), available.begin() + static_cast<std::ptrdiff_t>(n));
+    // The tightest n: around each target its n - 1 nearest, the set with the smallest extent.
+    double tightest = 1e300;
+    for (const auto& centre : available) {
+      auto sorted = available;
+      std::sort(sorted.begin(), sorted.end(), [&](const auto& a, const auto& b) {
+        return (a.second - centre.second).norm() < (b.second - centre.second).norm();
+      });
+      sorted.resize(n);
+      Eigen::Vector2d lo = sorted.front().second, hi = lo;
+      for (const auto& c : sorted) {
+        lo = lo.cwiseMin(c.second);
+        hi = hi.cwiseMax(c.second);
+      }
+      const double extent = (hi.x() - lo.x()) * (hi.y() - lo.y());
+      if (extent < tightest) {
+        tightest = extent;
+        chosen = sorted;
+      }
+    }
   }
   std::vector<cv::Point2f> points;
   Eigen::Vector2d lo = chosen.front().second, hi = lo;
@@ -280,13 +295,14 @@ Subset choose(const StereoObservation& ref, const StereoObservation& cur, std::s
     lo = lo.cwiseMin(c.second);
     hi = hi.cwiseMax(c.second);
   }
-  s.extent = std::max((hi.x() - lo.x()) / camera.intrinsics.width,
-                      (hi.y() - lo.y()) / camera.intrinsics.height);
-  if (!well && s.extent > max_extent) return s;
+  s.extent = (hi.x() - lo.x()) * (hi.y() - lo.y()) /
+             (static_cast<double>(camera.intrinsics.width) * camera.intrinsics.height);
   std::vector<cv::Point2f> hull;
   cv::convexHull(points, hull);
   s.goal_inside_hull =
       cv::pointPolygonTest(hull, cv::Point2f(static_cast<float>(goal.x()), static_cast<float>(goal.y())), false) > 0;
+  // Poorly spread: within max_extent of the image's area, and on one side of the goal.
+  if (!well && (s.extent > max_extent || s.goal_inside_hull)) return s;
   for (const auto& c : chosen) s.ids.insert(c.first);
   return s;
 }
@@ -349,7 +365,11 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-JointVector taught_joints() { return kinematics::rx90_ready_joints(); }
+// The taught pose: the torch low over the seam between the stiffeners, its patches seen inside
+// the targets' spread (the ready pose's flange lowered by 0.2 m and moved 0.05 m towards the rig).
+JointVector taught_joints() {
+  return (JointVector() << 0, -0.879804, -1.77224, 0, -0.489567, 0).finished();
+}
 
 json homography_convergence(const ExperimentOptions& o) {
   const auto config = rig_config(o);
@@ -414,7 +434,7 @@ json homography_convergence(const ExperimentOptions& o) {
             if (subset.ids.empty()) {
               ++st.refused;
               st.last_refusal = well ? "fewer targets in view than n"
-                                     : "no n targets fit within 20 % of the image";
+                                     : "no n targets within 20 % of the image, the goal outside them";
               continue;
             }
             st.inside_hull = st.inside_hull && subset.goal_inside_hull;
@@ -422,7 +442,7 @@ json homography_convergence(const ExperimentOptions& o) {
             if (method == "projective") {
               goal_transfer::GoalOptions options;
               options.use_targets = subset.ids;
-              options.max_sigma_px = 1e9;  // judged here, not refused
+              // As in the cell: a goal predicted less precise than 0.5 px is refused.
               try {
                 const auto g = goal_transfer::compute_goal(ideal(ref.mean, cams), ideal(cur.mean, cams), options);
                 std::array<PixelsById, 2> detected;

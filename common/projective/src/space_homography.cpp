@@ -16,8 +16,10 @@
 namespace vigor::projective {
 namespace {
 
-// With unit columns, |det| is the volume they span: below this, four points are one plane.
-constexpr double kMinBasisVolume = 1e-7;
+// With unit columns, |det| is the volume they span (at most 1; about 0.1 for five whitened
+// points well spread in space): below this, four points are one plane within the noise of a
+// detector (1e-4 of the image), which leaves the basis, and H, undetermined.
+constexpr double kMinBasisVolume = 1e-3;
 
 Eigen::Matrix4d unit_norm(const Eigen::Matrix4d& H) {
   Eigen::Matrix4d out = H / H.norm();
@@ -190,10 +192,19 @@ Eigen::Matrix4d basis_transform(const std::array<Eigen::Vector4d, 5>& points) {
 
 Eigen::Matrix4d homography_from_five(const std::array<Eigen::Vector4d, 5>& s1,
                                      const std::array<Eigen::Vector4d, 5>& s2) {
+  // Each set whitened first (homogeneous.hpp): the coplanarity test of basis_transform then
+  // measures the points' spread, not the basis the reconstruction happens to be in.
+  const std::vector<Eigen::Vector4d> v1(s1.begin(), s1.end()), v2(s2.begin(), s2.end());
+  const Eigen::Matrix4d W1 = whitening(v1), W2 = whitening(v2);
+  std::array<Eigen::Vector4d, 5> w1, w2;
+  for (std::size_t i = 0; i < 5; ++i) {
+    w1[i] = W1 * s1[i].normalized();
+    w2[i] = W2 * s2[i].normalized();
+  }
   // T_k maps the canonical basis onto S_k, so T2 T1^-1 maps S1 onto S2 (the order in which the
   // paper's formula, not its prose, composes them).
-  const Eigen::Matrix4d T1 = basis_transform(s1), T2 = basis_transform(s2);
-  return unit_norm(T2 * T1.inverse());
+  const Eigen::Matrix4d T1 = basis_transform(w1), T2 = basis_transform(w2);
+  return unit_norm(W2.inverse() * T2 * T1.inverse() * W1);
 }
 
 Eigen::Matrix4d homography_dlt(const std::vector<Eigen::Vector4d>& s1,
@@ -234,8 +245,12 @@ SpaceHomography estimate_space_homography(const ObservedReconstruction& referenc
     throw Refusal("only " + std::to_string(n) + " points seen in all four images (H needs " +
                   std::to_string(options.min_points) + ")");
   }
-  refuse_flat(reference, "reference", options.min_parallax_px);
-  refuse_flat(current, "current", options.min_parallax_px);
+  // A plane homography fitted to fewer than 7 points leaves too few residuals to measure their
+  // parallax; five or six points are judged by the basis test alone (four of them coplanar).
+  if (n >= 7) {
+    refuse_flat(reference, "reference", options.min_parallax_px);
+    refuse_flat(current, "current", options.min_parallax_px);
+  }
 
   std::mt19937_64 rng(options.seed);
   std::vector<std::size_t> order(n);

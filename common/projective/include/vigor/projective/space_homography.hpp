@@ -25,7 +25,8 @@ struct ObservedReconstruction {
 
 // T with T e_i ~ P_i (i = 1..4) and T (1,1,1,1)^T ~ P_5: columns lambda_i P_i, lambda =
 // (P_1 .. P_4)^-1 P_5. Throws Refusal when four of the five points are (nearly) coplanar,
-// which is when they are no projective basis.
+// which is when they are no projective basis: the unit 4-vectors of any four span a volume
+// (|det|) below 1e-3 (points as they come: homography_from_five whitens them first).
 Eigen::Matrix4d basis_transform(const std::array<Eigen::Vector4d, 5>& points);
 
 // The H with S2_i ~ H S1_i for five points in general position: T2 T1^-1. Unit Frobenius norm.
