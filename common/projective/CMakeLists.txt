@@ -5,6 +5,6 @@
 # back-projection with its predicted pixel uncertainty. No DDS, no Euclidean calibration.
 vigor_add_library(vigor_projective
   SOURCES src/least_squares.cpp src/degeneracy.cpp src/homogeneous.cpp src/two_view.cpp
-          src/space_homography.cpp src/goal_projection.cpp
+          src/space_homography.cpp src/goal_projection.cpp src/joint_goal.cpp
   PUBLIC_DEPS Eigen3::Eigen
   DEPS ${OpenCV_LIBS})

@@ -10,9 +10,9 @@
 //     move away, arm, servo back.
 // Reports the final image error (the servo's), the joint errors and the flange's Cartesian error
 // (from the robot's own joints). Exit 0 within tolerance.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <random>
 #include <thread>
@@ -29,30 +29,34 @@ using operator_tool::wait_until;
 
 int main(int argc, char** argv) {
   runtime::StopSignal::install();
-  CLI::App app{"The fixed-stereo experiment on a running cell: register the patches' image "
-               "position, move away, arm, servo home in the images, report the final image, joint "
-               "and Cartesian errors. Exit 0 on convergence within tolerance.",
-               "fixed_stereo_demo"};
+  CLI::App app{
+      "The fixed-stereo experiment on a running cell: register the patches' image "
+      "position, move away, arm, servo home in the images, report the final image, joint "
+      "and Cartesian errors. Exit 0 on convergence within tolerance.",
+      "fixed_stereo_demo"};
   std::vector<double> offset_deg = {6, -4, 5, 8, -6, 10};
   // The torch low over the seam between the block's stiffeners, its patches seen inside the
   // spread of the workpiece's targets.
   std::vector<double> work_joints = {0, -0.879804, -1.77224, 0, -0.489567, 0};
-  double settle_s = 1, timeout_s = 90, tolerance_px = 0.1, tolerance_mm = 1.0,
-         tolerance_deg = 0.1, min_offset_mm = 40;
+  double settle_s = 1, timeout_s = 90, tolerance_px = 0.1, tolerance_mm = 1.0, tolerance_deg = 0.1,
+         min_offset_mm = 40;
   int domain = -1;
   std::string log_level = "info", name, goal_mode = "transfer";
   double part_shift_mm = 30, part_turn_deg = 6, repoint_deg = 3;
   unsigned seed = 1;
   app.add_option("--offset-deg", offset_deg, "Joint offsets of the start from the taught pose, deg")
-      ->expected(6)->capture_default_str();
+      ->expected(6)
+      ->capture_default_str();
   app.add_option("--work-joints", work_joints,
                  "The working pose taught (rad); the robot is moved there first")
       ->expected(6)
       ->capture_default_str();
-  app.add_option("--settle", settle_s, "Seconds of tracking before teaching")->capture_default_str();
+  app.add_option("--settle", settle_s, "Seconds of tracking before teaching")
+      ->capture_default_str();
   app.add_option("--timeout", timeout_s, "Seconds allowed for the servo to converge")
       ->capture_default_str();
-  app.add_option("--tolerance-px", tolerance_px, "Final rms image error allowed")->capture_default_str();
+  app.add_option("--tolerance-px", tolerance_px, "Final rms image error allowed")
+      ->capture_default_str();
   app.add_option("--tolerance-mm", tolerance_mm, "Final flange position error allowed")
       ->capture_default_str();
   app.add_option("--tolerance-deg", tolerance_deg, "Final error allowed on each joint")
@@ -97,7 +101,9 @@ int main(int argc, char** argv) {
     const bool transfer = goal_mode == "transfer";
     const int steps = transfer ? 7 : 5;
     int step = 0;
-    auto announce = [&](const std::string& what) { spdlog::info("step {}/{}: {}", ++step, steps, what); };
+    auto announce = [&](const std::string& what) {
+      spdlog::info("step {}/{}: {}", ++step, steps, what);
+    };
 
     announce("wait for the cell: robot connected and disarmed, patches seen in both cameras");
     if (!wait_until("robot connected and disarmed", 30, [&] {
@@ -105,16 +111,16 @@ int main(int argc, char** argv) {
         }))
       return 1;
     if (!wait_until("marker_tracker sees the 4 patches in both cameras", 30, all_seen)) return 1;
-    if (transfer && !wait_until("goal_transfer is up", 30, [&] {
-          return cell.stat("goal_transfer.references_taken") >= 0;
-        }))
+    if (transfer && !wait_until("goal_transfer is up", 30,
+                                [&] { return cell.stat("goal_transfer.references_taken") >= 0; }))
       return 1;
     JointVector q_work;
     for (int i = 0; i < 6; ++i) q_work(i) = work_joints[static_cast<std::size_t>(i)];
     announce("move to the working pose");
     if ((*cell.joints() - q_work).cwiseAbs().maxCoeff() > 1e-3) {
       cell.send(msg::OP_MOVE_TO, "robot_gateway", work_joints);
-      if (!wait_until("move-to started", 5, [&] { return cell.mode() == msg::ROBOT_MOVING; })) return 1;
+      if (!wait_until("move-to started", 5, [&] { return cell.mode() == msg::ROBOT_MOVING; }))
+        return 1;
       if (!wait_until("move-to finished", 60, [&] { return cell.mode() == msg::ROBOT_DISARMED; }))
         return 1;
       if (!wait_until("the patches seen at the working pose", 10, all_seen)) return 1;
@@ -127,9 +133,8 @@ int main(int argc, char** argv) {
       announce("the reference pair at the taught pose: workpiece targets and effector (TEACH)");
       const double before = cell.stat("goal_transfer.references_taken");
       cell.send(msg::OP_TEACH, "goal_transfer");
-      if (!wait_until("goal_transfer took the reference", 20, [&] {
-            return cell.stat("goal_transfer.references_taken") > before;
-          })) {
+      if (!wait_until("goal_transfer took the reference", 20,
+                      [&] { return cell.stat("goal_transfer.references_taken") > before; })) {
         spdlog::error("goal_transfer: {}", cell.message("goal_transfer"));
         return 1;
       }
@@ -142,18 +147,23 @@ int main(int argc, char** argv) {
     }
 
     JointVector q_start = q_target;
-    for (int i = 0; i < 6; ++i) q_start(i) += offset_deg[static_cast<std::size_t>(i)] * M_PI / 180.0;
+    for (int i = 0; i < 6; ++i)
+      q_start(i) += offset_deg[static_cast<std::size_t>(i)] * M_PI / 180.0;
     const double away_mm =
         (arm.base_from_flange(q_start).translation() - arm.base_from_flange(q_target).translation())
-            .norm() * 1e3;
+            .norm() *
+        1e3;
     announce(fmt::format("move the robot away, {:.1f} mm from the taught pose", away_mm));
     if (away_mm < min_offset_mm) {
       spdlog::error("the start is too close (need {} mm)", min_offset_mm);
       return 2;
     }
-    cell.send(msg::OP_MOVE_TO, "robot_gateway", std::vector<double>(q_start.data(), q_start.data() + 6));
-    if (!wait_until("move-to started", 5, [&] { return cell.mode() == msg::ROBOT_MOVING; })) return 1;
-    if (!wait_until("move-to finished", 60, [&] { return cell.mode() == msg::ROBOT_DISARMED; })) return 1;
+    cell.send(msg::OP_MOVE_TO, "robot_gateway",
+              std::vector<double>(q_start.data(), q_start.data() + 6));
+    if (!wait_until("move-to started", 5, [&] { return cell.mode() == msg::ROBOT_MOVING; }))
+      return 1;
+    if (!wait_until("move-to finished", 60, [&] { return cell.mode() == msg::ROBOT_DISARMED; }))
+      return 1;
     if (!wait_until("the patches seen at the start", 10, all_seen)) return 1;
 
     // Where the flange must end: the taught pose carried by the workpiece's motion.
@@ -176,19 +186,19 @@ int main(int argc, char** argv) {
       rig.rotate(Eigen::AngleAxisd(repoint_deg * M_PI / 180, Eigen::Vector3d::UnitZ()));
       rig.translate(-look_at);
       goal_flange = part * goal_flange;
-      announce(fmt::format("the workpiece moved by {:.1f} mm and {:.2f} deg, the rig turned by "
-                           "{:.1f} deg",
-                           (goal_flange.translation() - arm.base_from_flange(q_target).translation())
-                                   .norm() * 1e3,
-                           Eigen::AngleAxisd(part.linear()).angle() * 180 / M_PI, repoint_deg));
+      announce(fmt::format(
+          "the workpiece moved by {:.1f} mm and {:.2f} deg, the rig turned by "
+          "{:.1f} deg",
+          (goal_flange.translation() - arm.base_from_flange(q_target).translation()).norm() * 1e3,
+          Eigen::AngleAxisd(part.linear()).angle() * 180 / M_PI, repoint_deg));
       auto displace = [&](const Eigen::Isometry3d& D, const std::string& what) {
-        const Eigen::Vector3d rv = Eigen::AngleAxisd(D.linear()).angle() *
-                                   Eigen::AngleAxisd(D.linear()).axis();
+        const Eigen::Vector3d rv =
+            Eigen::AngleAxisd(D.linear()).angle() * Eigen::AngleAxisd(D.linear()).axis();
         const double before = cell.stat("stereo_sim.displacements");
-        cell.send(msg::OP_SIM_DISPLACE, "stereo_sim",
-                  {D.translation().x(), D.translation().y(), D.translation().z(), rv.x(), rv.y(),
-                   rv.z()},
-                  what);
+        cell.send(
+            msg::OP_SIM_DISPLACE, "stereo_sim",
+            {D.translation().x(), D.translation().y(), D.translation().z(), rv.x(), rv.y(), rv.z()},
+            what);
         return wait_until("stereo_sim moved the " + what, 10,
                           [&] { return cell.stat("stereo_sim.displacements") > before; });
       };
@@ -236,7 +246,8 @@ int main(int argc, char** argv) {
       return converged_reads >= 25;  // 0.5 s of consecutive converged reports
     });
     converged = converged && !faulted;
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double final_px = cell.stat("ibvs_servo.error_rms_px");
     cell.send(msg::OP_DISARM, "robot_gateway");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -256,11 +267,12 @@ int main(int argc, char** argv) {
               << ",\"cartesian_error_mm\":" << cartesian_mm << "}" << std::endl;
     const bool ok = converged && final_px <= tolerance_px && cartesian_mm <= tolerance_mm &&
                     joint_max_deg <= tolerance_deg;
-    spdlog::info("{}: after {:.1f} s the image error is {:.4f} px rms, the joints {:.4f} deg "
-                 "(largest) from the {} pose, the flange {:.3f} mm (tolerance {} px, {} deg, {} mm)",
-                 ok ? "CONVERGED" : "FAILED", seconds, final_px, joint_max_deg,
-                 transfer ? "true goal" : "registered", cartesian_mm, tolerance_px, tolerance_deg,
-                 tolerance_mm);
+    spdlog::info(
+        "{}: after {:.1f} s the image error is {:.4f} px rms, the joints {:.4f} deg "
+        "(largest) from the {} pose, the flange {:.3f} mm (tolerance {} px, {} deg, {} mm)",
+        ok ? "CONVERGED" : "FAILED", seconds, final_px, joint_max_deg,
+        transfer ? "true goal" : "registered", cartesian_mm, tolerance_px, tolerance_deg,
+        tolerance_mm);
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());

@@ -62,8 +62,8 @@ struct GoalTransferConfig {
     p.declare("reference_file", reference_file, "goal_reference.yaml",
               "where the reference pair is kept (TEACH writes it)");
     p.declare("command_topic", command_topic, "operator/command", "OperatorCommand input");
-    p.declare("frames", frames, 10, "a reference or a goal is the mean of this many paired exposures",
-              {1, 1000});
+    p.declare("frames", frames, 10,
+              "a reference or a goal is the mean of this many paired exposures", {1, 1000});
     p.declare("max_spread_px", max_spread_px, 0.3,
               "refused while a point moves more than this over those exposures", {0.01, 100.0});
     p.declare("monitor_rate_hz", monitor_rate_hz, 5.0,
@@ -117,7 +117,9 @@ class GoalTransfer {
     const stereo::RigCalibration rig = stereo::load_rig_calibration(config.calibration_file);
     for (std::size_t c = 0; c < 2; ++c) {
       const stereo::CameraCalibration* k = rig.find(names_[c]);
-      if (!k) throw runtime::ConfigError("cameras: '" + names_[c] + "' is not in " + config.calibration_file);
+      if (!k)
+        throw runtime::ConfigError("cameras: '" + names_[c] + "' is not in " +
+                                   config.calibration_file);
       models_.emplace_back(k->intrinsics);
       camera_from_base_[c] = k->camera_from_base();
     }
@@ -198,7 +200,8 @@ class GoalTransfer {
 
   static std::array<std::string, 2> camera_pair(const std::string& text) {
     const auto names = stereo::camera_names(text);
-    if (names.size() != 2) throw runtime::ConfigError("cameras: exactly two cameras, got '" + text + "'");
+    if (names.size() != 2)
+      throw runtime::ConfigError("cameras: exactly two cameras, got '" + text + "'");
     return {names[0], names[1]};
   }
   static stereo::PatchLayout load_layout(const std::string& path) {
@@ -210,9 +213,10 @@ class GoalTransfer {
     try {
       Reference r = goal_transfer::load_reference(config_.reference_file, names_);
       if (r.targets_file_hash != targets_hash_ || r.patches_file_hash != patches_hash_) {
-        spdlog::error("refusing the reference in {}: taken with another targets file or patch "
-                      "layout; teach again",
-                      config_.reference_file);
+        spdlog::error(
+            "refusing the reference in {}: taken with another targets file or patch "
+            "layout; teach again",
+            config_.reference_file);
         ctx_.health().set(msg::HEALTH_WARNING, "reference refused: taken with other model files");
         return;
       }
@@ -222,7 +226,8 @@ class GoalTransfer {
       spdlog::info("reference loaded from {}", config_.reference_file);
     } catch (const std::exception& e) {
       spdlog::warn("no reference yet ({}); send TEACH", e.what());
-      ctx_.health().set(msg::HEALTH_WARNING, "no reference yet (vigor op teach --target goal_transfer)");
+      ctx_.health().set(msg::HEALTH_WARNING,
+                        "no reference yet (vigor op teach --target goal_transfer)");
     }
   }
 
@@ -373,7 +378,8 @@ class GoalTransfer {
 
   void refuse(Request r, const std::string& why) {
     const char* what = r == Request::kReference ? "TEACH" : "COMPUTE_GOAL";
-    if (r == Request::kGoal) ctx_.health().set_stat("goals_refused", static_cast<double>(++goals_refused_));
+    if (r == Request::kGoal)
+      ctx_.health().set_stat("goals_refused", static_cast<double>(++goals_refused_));
     spdlog::error("{} refused: {}", what, why);
     ctx_.health().set(msg::HEALTH_WARNING, std::string(what) + " refused: " + why);
   }
@@ -381,7 +387,8 @@ class GoalTransfer {
   void take_reference(const StereoObservation& mean) {
     for (std::size_t c = 0; c < 2; ++c) {
       if (mean.effector[c].size() < 3) {
-        refuse(Request::kReference, "fewer than 3 control patches seen steadily in camera " + names_[c]);
+        refuse(Request::kReference,
+               "fewer than 3 control patches seen steadily in camera " + names_[c]);
         return;
       }
       if (mean.targets[c].size() < 5) {
@@ -412,8 +419,10 @@ class GoalTransfer {
   StereoObservation ideal(const StereoObservation& o) const {
     StereoObservation out;
     for (std::size_t c = 0; c < 2; ++c) {
-      for (const auto& [id, px] : o.targets[c]) out.targets[c][id] = stereo::ideal_pixel(models_[c], px);
-      for (const auto& [id, px] : o.effector[c]) out.effector[c][id] = stereo::ideal_pixel(models_[c], px);
+      for (const auto& [id, px] : o.targets[c])
+        out.targets[c][id] = stereo::ideal_pixel(models_[c], px);
+      for (const auto& [id, px] : o.effector[c])
+        out.effector[c][id] = stereo::ideal_pixel(models_[c], px);
     }
     return out;
   }
@@ -444,10 +453,11 @@ class GoalTransfer {
     }
     ReachabilityOptions reach;
     reach.joint_margin_rad = config_.joint_margin_deg * M_PI / 180;
-    const Reachability r = check_reachability(
-        published.pixels, {stereo::CameraView{&models_[0], camera_from_base_[0]},
-                           stereo::CameraView{&models_[1], camera_from_base_[1]}},
-        layout_, arm_, *joints_, reach);
+    const Reachability r =
+        check_reachability(published.pixels,
+                           {stereo::CameraView{&models_[0], camera_from_base_[0]},
+                            stereo::CameraView{&models_[1], camera_from_base_[1]}},
+                           layout_, arm_, *joints_, reach);
     if (!r.reachable) {
       refuse(Request::kGoal, "unreachable: " + r.reason);
       withdraw("goal refused: unreachable: " + r.reason);
@@ -466,10 +476,11 @@ class GoalTransfer {
     h.set_stat("detector_sigma_px", goal.detector_sigma_px);
     h.set_stat("workpiece_shift_px", 0);
     h.set(msg::HEALTH_OK, "goal ready");
-    spdlog::info("goal computed from {} of {} targets: H rms {:.3f} px, detector sigma {:.3f} px, "
-                 "worst goal sigma {:.3f} px; reachable",
-                 goal.targets_used.size(), goal.targets_offered, goal.homography_rms_px,
-                 goal.detector_sigma_px, goal.worst_sigma_px);
+    spdlog::info(
+        "goal computed from {} of {} targets: H rms {:.3f} px, detector sigma {:.3f} px, "
+        "worst goal sigma {:.3f} px; reachable",
+        goal.targets_used.size(), goal.targets_offered, goal.homography_rms_px,
+        goal.detector_sigma_px, goal.worst_sigma_px);
   }
 
   struct PublishedGoal {

@@ -20,8 +20,8 @@
 #include "vigor/runtime/time.hpp"
 #include "vigor/sim_camera/delay_line.hpp"
 #include "vigor/sim_camera/exposure_clock.hpp"
-#include "vigor/sim_camera/joint_inbox.hpp"
 #include "vigor/sim_camera/eye_in_hand_view.hpp"
+#include "vigor/sim_camera/joint_inbox.hpp"
 #include "vigor/sim_camera/rig_view.hpp"
 
 namespace vigor::sim_camera {
@@ -66,7 +66,6 @@ struct Exposure {
   std::vector<cv::Mat> images;  // one per camera, mono8, continuous
 };
 
-
 class StereoSim {
  public:
   StereoSim(runtime::Context& ctx, const StereoSimConfig& config)
@@ -95,12 +94,12 @@ class StereoSim {
       cameras_.back()->publish_info(c.intrinsics);
     }
     ctx.health().set(msg::HEALTH_WARNING, "waiting for " + config.joint_state_topic);
-    clock_ = std::make_unique<ExposureClock>(period_, [this] { expose(); },
-                                             [this](const std::string& what) {
-                                               spdlog::error("stereo_sim: rendering failed: {}", what);
-                                               ctx_.health().set(msg::HEALTH_CRITICAL,
-                                                                 "rendering failed: " + what);
-                                             });
+    clock_ = std::make_unique<ExposureClock>(
+        period_, [this] { expose(); },
+        [this](const std::string& what) {
+          spdlog::error("stereo_sim: rendering failed: {}", what);
+          ctx_.health().set(msg::HEALTH_CRITICAL, "rendering failed: " + what);
+        });
     command_sub_ = std::make_unique<runtime::Subscriber<msg::OperatorCommand>>(
         ctx.participant(), "operator/command", runtime::QosKind::kEvent,
         [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); });
@@ -150,7 +149,8 @@ class StereoSim {
     Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
     D.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
     const Eigen::Vector3d rv(v[3], v[4], v[5]);
-    if (rv.norm() > 0) D.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
+    if (rv.norm() > 0)
+      D.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
     std::lock_guard lock(displace_mutex_);
     pending_.emplace_back(what, D);
   }
@@ -172,7 +172,8 @@ class StereoSim {
         }
       }
       spdlog::info("stereo_sim: the {} moved by {:.1f} mm and {:.2f} deg (OP_SIM_DISPLACE)", what,
-                   D.translation().norm() * 1e3, Eigen::AngleAxisd(D.linear()).angle() * 180 / M_PI);
+                   D.translation().norm() * 1e3,
+                   Eigen::AngleAxisd(D.linear()).angle() * 180 / M_PI);
       ++displacements_;
     }
   }
@@ -187,8 +188,9 @@ class StereoSim {
     if (config_.hidden_patches.empty()) return {};
     if (!first_exposure_) first_exposure_ = now;
     const double t = std::chrono::duration<double>(now - *first_exposure_).count();
-    const bool hidden = t >= config_.hidden_from_s &&
-                        (config_.hidden_for_s <= 0 || t < config_.hidden_from_s + config_.hidden_for_s);
+    const bool hidden =
+        t >= config_.hidden_from_s &&
+        (config_.hidden_for_s <= 0 || t < config_.hidden_from_s + config_.hidden_for_s);
     if (!hidden) return {};
     std::set<std::uint32_t> ids;
     for (double id : config_.hidden_patches) ids.insert(static_cast<std::uint32_t>(id));

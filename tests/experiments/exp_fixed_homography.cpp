@@ -130,8 +130,10 @@ Seen observe(sim_camera::RigView& view, const Cameras& cams, const JointVector& 
 StereoObservation ideal(const StereoObservation& o, const Cameras& cams) {
   StereoObservation out;
   for (std::size_t c = 0; c < 2; ++c) {
-    for (const auto& [id, px] : o.targets[c]) out.targets[c][id] = stereo::ideal_pixel(cams.calibrated[c], px);
-    for (const auto& [id, px] : o.effector[c]) out.effector[c][id] = stereo::ideal_pixel(cams.calibrated[c], px);
+    for (const auto& [id, px] : o.targets[c])
+      out.targets[c][id] = stereo::ideal_pixel(cams.calibrated[c], px);
+    for (const auto& [id, px] : o.effector[c])
+      out.effector[c][id] = stereo::ideal_pixel(cams.calibrated[c], px);
   }
   return out;
 }
@@ -175,7 +177,8 @@ class ServoFixedPoint : public projective::LocalProblem {
     Eigen::Isometry3d T = T_;
     T.translation() += step.head<3>() * 1e-3;
     const Eigen::Vector3d w = step.tail<3>() * 1e-3;
-    if (w.norm() > 0) T.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * T.linear();
+    if (w.norm() > 0)
+      T.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * T.linear();
     return T;
   }
   const sim_camera::RigView& view_;
@@ -211,9 +214,9 @@ Judged judge(const sim_camera::RigView& view, const std::array<PixelsById, 2>& g
     const geometry::CameraModel model(view.camera(c).intrinsics);
     for (const auto& [id, g] : goal_detected[c]) {
       Eigen::Vector2d px;
-      if (!model.project(view.camera(c).base_from_camera.inverse() * truth *
-                             view.patches().positions[id - 1],
-                         px))
+      if (!model.project(
+              view.camera(c).base_from_camera.inverse() * truth * view.patches().positions[id - 1],
+              px))
         continue;
       sum2 += (px - g).squaredNorm();
       ++n;
@@ -242,7 +245,8 @@ Subset choose(const StereoObservation& ref, const StereoObservation& cur, std::s
     }
   }
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
-  for (const auto& [id, px] : ref.effector[0]) goal += px / static_cast<double>(ref.effector[0].size());
+  for (const auto& [id, px] : ref.effector[0])
+    goal += px / static_cast<double>(ref.effector[0].size());
   Subset s;
   if (available.size() < n) return s;
   auto farthest_from = [&](const Eigen::Vector2d& p) {
@@ -300,7 +304,8 @@ Subset choose(const StereoObservation& ref, const StereoObservation& cur, std::s
   std::vector<cv::Point2f> hull;
   cv::convexHull(points, hull);
   s.goal_inside_hull =
-      cv::pointPolygonTest(hull, cv::Point2f(static_cast<float>(goal.x()), static_cast<float>(goal.y())), false) > 0;
+      cv::pointPolygonTest(
+          hull, cv::Point2f(static_cast<float>(goal.x()), static_cast<float>(goal.y())), false) > 0;
   // Poorly spread: within max_extent of the image's area, and on one side of the goal.
   if (!well && (s.extent > max_extent || s.goal_inside_hull)) return s;
   for (const auto& c : chosen) s.ids.insert(c.first);
@@ -317,7 +322,8 @@ std::optional<std::array<PixelsById, 2>> euclidean_goal(const StereoObservation&
   const std::vector<stereo::CameraView> views = {
       {&cams.calibrated[0], cams.calibrated_camera_from_base[0]},
       {&cams.calibrated[1], cams.calibrated_camera_from_base[1]}};
-  auto locate = [&](const PixelsById& l, const PixelsById& r, std::uint32_t id) -> std::optional<Eigen::Vector3d> {
+  auto locate = [&](const PixelsById& l, const PixelsById& r,
+                    std::uint32_t id) -> std::optional<Eigen::Vector3d> {
     const auto a = l.find(id), b = r.find(id);
     if (a == l.end() || b == r.end()) return std::nullopt;
     const auto t = stereo::triangulate(views, {a->second, b->second});
@@ -326,7 +332,8 @@ std::optional<std::array<PixelsById, 2>> euclidean_goal(const StereoObservation&
   };
   std::vector<Eigen::Vector3d> from, to;
   for (auto id : ids) {
-    const auto a = locate(ref.targets[0], ref.targets[1], id), b = locate(cur.targets[0], cur.targets[1], id);
+    const auto a = locate(ref.targets[0], ref.targets[1], id),
+               b = locate(cur.targets[0], cur.targets[1], id);
     if (a && b) {
       from.push_back(*a);
       to.push_back(*b);
@@ -345,7 +352,8 @@ std::optional<std::array<PixelsById, 2>> euclidean_goal(const StereoObservation&
     if (!p) continue;
     for (std::size_t c = 0; c < 2; ++c) {
       Eigen::Vector2d g;
-      if (cams.calibrated[c].project(cams.calibrated_camera_from_base[c] * (moved * *p), g)) goal[c][id] = g;
+      if (cams.calibrated[c].project(cams.calibrated_camera_from_base[c] * (moved * *p), g))
+        goal[c][id] = g;
     }
   }
   return goal;
@@ -404,19 +412,25 @@ json homography_convergence(const ExperimentOptions& o) {
       pivot.z() = 0;
       Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
       D.translate(pivot + Eigen::Vector3d(u(rng), u(rng), 0) * o.parameter("shift_mm") * 1e-3);
-      D.rotate(Eigen::AngleAxisd(u(rng) * o.parameter("turn_deg") * kDeg, Eigen::Vector3d::UnitZ()));
+      D.rotate(
+          Eigen::AngleAxisd(u(rng) * o.parameter("turn_deg") * kDeg, Eigen::Vector3d::UnitZ()));
       D.translate(-pivot);
       view.set_base_from_part(D * view.base_from_part());
       if (rig == "repointed") {
-        const Eigen::Vector3d look_at(config.rig.look_at[0], config.rig.look_at[1], config.rig.look_at[2]);
+        const Eigen::Vector3d look_at(config.rig.look_at[0], config.rig.look_at[1],
+                                      config.rig.look_at[2]);
         Eigen::Isometry3d swing = Eigen::Isometry3d::Identity();
         swing.translate(look_at);
-        swing.rotate(Eigen::AngleAxisd(o.parameter("repoint_deg") * kDeg, Eigen::Vector3d::UnitZ()));
+        swing.rotate(
+            Eigen::AngleAxisd(o.parameter("repoint_deg") * kDeg, Eigen::Vector3d::UnitZ()));
         swing.translate(-look_at);
-        for (std::size_t c = 0; c < 2; ++c) view.set_base_from_camera(c, swing * view.camera(c).base_from_camera);
+        for (std::size_t c = 0; c < 2; ++c)
+          view.set_base_from_camera(c, swing * view.camera(c).base_from_camera);
         // The right camera re-aimed on its own: turned about its own vertical axis.
         Eigen::Isometry3d aim = view.camera(1).base_from_camera;
-        aim.linear() = Eigen::AngleAxisd(o.parameter("reaim_deg") * kDeg, Eigen::Vector3d::UnitZ()) * aim.linear();
+        aim.linear() =
+            Eigen::AngleAxisd(o.parameter("reaim_deg") * kDeg, Eigen::Vector3d::UnitZ()) *
+            aim.linear();
         view.set_base_from_camera(1, aim);
       }
       JointVector q_off = q_taught;
@@ -433,8 +447,9 @@ json homography_convergence(const ExperimentOptions& o) {
             st.extent = std::max(st.extent, subset.extent);
             if (subset.ids.empty()) {
               ++st.refused;
-              st.last_refusal = well ? "fewer targets in view than n"
-                                     : "no n targets within 20 % of the image, the goal outside them";
+              st.last_refusal =
+                  well ? "fewer targets in view than n"
+                       : "no n targets within 20 % of the image, the goal outside them";
               continue;
             }
             st.inside_hull = st.inside_hull && subset.goal_inside_hull;
@@ -444,12 +459,14 @@ json homography_convergence(const ExperimentOptions& o) {
               options.use_targets = subset.ids;
               // As in the cell: a goal predicted less precise than 0.5 px is refused.
               try {
-                const auto g = goal_transfer::compute_goal(ideal(ref.mean, cams), ideal(cur.mean, cams), options);
+                const auto g = goal_transfer::compute_goal(ideal(ref.mean, cams),
+                                                           ideal(cur.mean, cams), options);
                 std::array<PixelsById, 2> detected;
                 for (std::size_t c = 0; c < 2; ++c) {
                   for (const auto& [id, p] : g.points[c]) {
                     Eigen::Vector2d px;
-                    if (stereo::detected_pixel(cams.calibrated[c], p.pixel, px)) detected[c][id] = px;
+                    if (stereo::detected_pixel(cams.calibrated[c], p.pixel, px))
+                      detected[c][id] = px;
                   }
                 }
                 st.sigma.push_back(g.worst_sigma_px);

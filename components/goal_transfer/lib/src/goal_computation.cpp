@@ -1,8 +1,10 @@
 #include "vigor/goal_transfer/goal_computation.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 
+#include "vigor/projective/joint_goal.hpp"
 #include "vigor/projective/refusal.hpp"
 
 namespace vigor::goal_transfer {
@@ -87,18 +89,41 @@ Goal compute_goal(const StereoObservation& reference, const StereoObservation& c
   goal.reference_rms_px = ref.two_view.rms_px;
   goal.current_rms_px = cur.two_view.rms_px;
   goal.homography_rms_px = H.rms_px;
-  goal.detector_sigma_px = std::max(H.sigma_px, ref.two_view.sigma_px);
 
-  const std::array<projective::Matrix34, 2> cameras = {cur.two_view.left, cur.two_view.right};
-  for (const auto& [id, left_px] : reference.effector[0]) {
-    const auto right_it = reference.effector[1].find(id);
-    if (right_it == reference.effector[1].end()) continue;  // seen by one camera: no 3-D point
-    const projective::TriangulatedPoint Y = projective::triangulate_optimal(
-        ref.two_view.left, ref.two_view.right, left_px, right_it->second, goal.detector_sigma_px);
-    for (std::size_t c = 0; c < 2; ++c) {
-      const projective::GoalPoint g =
-          projective::project_transferred(cameras[c], H.H, H.covariance, Y.point, Y.covariance);
-      if (!g.valid) continue;
+  // Everything refined at once (joint_goal.hpp): the goal points and their sigma reflect both
+  // epipolar geometries, H and the taught patches together.
+  projective::JointInput joint;
+  joint.reference = {ref.two_view.left, ref.two_view.right};
+  joint.current = {cur.two_view.left, cur.two_view.right};
+  joint.H = H.H;
+  joint.floor_sigma_px = options.two_view.floor_sigma_px;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (!H.inlier[k]) continue;
+    joint.targets.push_back(
+        {H.reference_points[k], s1.x_left[k], s1.x_right[k], s2.x_left[k], s2.x_right[k]});
+  }
+  auto seen_by_both = [](const StereoObservation& o, const projective::TwoViewReconstruction& tv,
+                         std::uint32_t id,
+                         const Eigen::Vector2d& left_px) -> std::optional<projective::JointPoint> {
+    const auto right = o.effector[1].find(id);
+    if (right == o.effector[1].end()) return std::nullopt;
+    const auto t = projective::triangulate_optimal(tv.left, tv.right, left_px, right->second, 1.0);
+    return projective::JointPoint{t.point, left_px, right->second};
+  };
+  for (const auto& [id, px] : reference.effector[0]) {
+    if (auto p = seen_by_both(reference, ref.two_view, id, px)) joint.taught[id] = *p;
+  }
+  for (const auto& [id, px] : current.effector[0]) {
+    if (auto p = seen_by_both(current, cur.two_view, id, px)) joint.current_effector.push_back(*p);
+  }
+  if (joint.taught.empty()) {
+    throw Refusal("no control patch was seen in both reference images: nothing to transfer");
+  }
+  const projective::JointGoal refined = projective::refine_goal_jointly(joint);
+  goal.H = refined.H;
+  goal.detector_sigma_px = refined.sigma_px;
+  for (std::size_t c = 0; c < 2; ++c) {
+    for (const auto& [id, g] : refined.points[c]) {
       goal.points[c][id] = g;
       goal.worst_sigma_px = std::max(goal.worst_sigma_px, g.sigma_px);
     }
