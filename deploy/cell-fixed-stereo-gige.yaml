@@ -3,7 +3,10 @@
 # cameras on 127.0.0.2 and 127.0.0.3, each rendering its camera from robot/joint_state, and two
 # camera_gige capture them and publish camera/left|right/{frame,image,info} as stereo_sim would.
 #   vigor launch deploy/cell-fixed-stereo-gige.yaml          (then drive it with `vigor op`)
-#   vigor launch deploy/cell-fixed-stereo-gige.yaml deploy/demo-fixed-stereo.yaml
+#   VIGOR_GOAL_SOURCE=taught VIGOR_ARM_INTERLOCKS=none \
+#     vigor launch deploy/cell-fixed-stereo-gige.yaml deploy/demo-fixed-stereo-registered.yaml
+# (The goal transfer runs here too, but the transfer demo moves the workpiece through stereo_sim,
+# which this cell does not have: gige_sim's world stays as its file says.)
 # Needs VIGOR_RUN_DIR (the taught image goal, and the cameras' camera_info that gige_sim writes).
 # Needs 127.0.0.2 and 127.0.0.3 on lo, which Linux does not give by default, and their GVCP port
 # 3956 free (docs/fixed-stereo.md, "Through GigE Vision": add them, or run in a namespace).
@@ -32,7 +35,9 @@ processes:
            --set, controller.realtime_priority=50,
            # the servo's screw is [V_R Omega_R] of paper §3.2, in the base frame
            --set, screw.frame_id=base,
-           --set, move.speed_fraction=0.05]
+           --set, move.speed_fraction=0.05,
+           # as in cell-fixed-stereo.yaml: no arming without goal_transfer's goal
+           --set, "arm.interlocks=${VIGOR_ARM_INTERLOCKS:-goal_transfer.goal_ready}"]
   - name: gige_sim_left
     command: gige_sim
     restart: on-failure
@@ -81,4 +86,12 @@ processes:
     restart: on-failure
     args: [--set, "calibration_file=${LAUNCH_DIR}/config/fixed-stereo-rig-calibration.yaml",
            --set, "patches_file=${LAUNCH_DIR}/models/effector_patches.yaml",
-           --set, "goal.file=${VIGOR_RUN_DIR}/ibvs_goal.yaml"]
+           --set, "goal.file=${VIGOR_RUN_DIR}/ibvs_goal.yaml",
+           --set, "goal.source=${VIGOR_GOAL_SOURCE:-topic}"]
+  - name: goal_transfer
+    command: goal_transfer
+    restart: on-failure
+    args: [--set, "calibration_file=${LAUNCH_DIR}/config/fixed-stereo-rig-calibration.yaml",
+           --set, "patches_file=${LAUNCH_DIR}/models/effector_patches.yaml",
+           --set, "targets_file=${LAUNCH_DIR}/models/workpiece_targets.yaml",
+           --set, "reference_file=${VIGOR_RUN_DIR}/goal_reference.yaml"]

@@ -45,8 +45,8 @@ struct GoalTransferConfig {
   std::string calibration_file, patches_file, targets_file, camera_names, reference_file,
       command_topic;
   int frames = 10, workpiece_frames = 3;
-  double max_spread_px = 0, monitor_rate_hz = 0, moved_px = 0, pair_tolerance_ms = 0,
-         pair_wait_ms = 0, joint_margin_deg = 0;
+  double max_spread_px = 0, monitor_rate_hz = 0, collect_rate_hz = 0, moved_px = 0,
+         pair_tolerance_ms = 0, pair_wait_ms = 0, joint_margin_deg = 0;
   std::vector<double> use_targets;
   GoalOptions goal;
   stereo::TargetDetectorOptions detector;
@@ -68,6 +68,10 @@ struct GoalTransferConfig {
               "refused while a point moves more than this over those exposures", {0.01, 100.0});
     p.declare("monitor_rate_hz", monitor_rate_hz, 5.0,
               "exposures per second searched for targets while watching the workpiece",
+              {0.1, 1000.0});
+    p.declare("collect_rate_hz", collect_rate_hz, 10.0,
+              "exposures per second averaged for a reference or a goal (at most the cameras' "
+              "rate; lower leaves the cameras' host more time)",
               {0.1, 1000.0});
     p.declare("workpiece.moved_px", moved_px, 1.0,
               "the goal is withdrawn when the targets' median displacement exceeds this",
@@ -134,6 +138,7 @@ class GoalTransfer {
     goal_options_.homography.min_parallax_px = config.goal.two_view.min_parallax_px;
     goal_options_.max_sigma_px = config.goal.max_sigma_px;
     monitor_period_ns_ = static_cast<std::int64_t>(1e9 / config.monitor_rate_hz);
+    collect_period_ns_ = static_cast<std::int64_t>(1e9 / config.collect_rate_hz);
     auto& h = ctx.health();
     h.set_stat("has_reference", 0);
     h.set_stat("goal_ready", 0);
@@ -192,7 +197,7 @@ class GoalTransfer {
   struct Camera {
     std::mutex mutex;  // the frame copy and the detector's scratch
     cv::Mat frame, gray;
-    std::int64_t last_bucket = -1;
+    std::int64_t frame_bucket = -1, marker_bucket = -1;
     std::unique_ptr<runtime::Subscriber<msg::ImageFrame>> frame_sub;
     std::unique_ptr<runtime::Subscriber<msg::ImagePoints>> markers_sub;
     std::unique_ptr<runtime::Publisher<msg::ImagePoints>> goal_pub;
@@ -263,12 +268,13 @@ class GoalTransfer {
     spdlog::info("{}: averaging {} exposures", teach ? "TEACH" : "COMPUTE_GOAL", config_.frames);
   }
 
-  // Both cameras expose together, so the same stamps fall in the same buckets: both search the
-  // same exposures while the rate is lowered.
-  bool wanted(Camera& cam, std::int64_t stamp_ns, bool collecting) {
-    const std::int64_t bucket = stamp_ns / monitor_period_ns_;
-    if (!collecting && bucket == cam.last_bucket) return false;
-    cam.last_bucket = bucket;
+  // Both cameras expose together and the markers carry their frame's stamp, so every stream
+  // taking the first exposure of each period takes the same exposures: 4 parts of one exposure
+  // reach the pairer, and no other exposure's part supersedes one of them.
+  bool first_in_period(std::int64_t& last_bucket, std::int64_t stamp_ns, bool collecting) const {
+    const std::int64_t bucket = stamp_ns / (collecting ? collect_period_ns_ : monitor_period_ns_);
+    if (bucket == last_bucket) return false;
+    last_bucket = bucket;
     return true;
   }
 
@@ -282,7 +288,7 @@ class GoalTransfer {
     std::lock_guard cam_lock(cam.mutex);
     const bool busy = collecting();
     if (!busy && !reference_active()) return;  // nothing to watch, nothing asked
-    if (!wanted(cam, m.stamp_ns(), busy)) return;
+    if (!first_in_period(cam.frame_bucket, m.stamp_ns(), busy)) return;
     const std::int64_t t0 = runtime::monotonic_ns();
     PixelsById found;
     try {
@@ -309,11 +315,10 @@ class GoalTransfer {
       patches[p.id()] = Eigen::Vector2d(p.u(), p.v());
     }
     Camera& cam = cameras_[c];
+    if (!collecting() && !reference_active()) return;  // as on_frame: nothing to pair with
     {
       std::lock_guard cam_lock(cam.mutex);
-      // The same exposures the frames are searched on (the marker's stamp is its frame's).
-      const std::int64_t bucket = m.header().stamp_ns() / monitor_period_ns_;
-      if (!collecting() && bucket != cam.last_bucket) return;
+      if (!first_in_period(cam.marker_bucket, m.header().stamp_ns(), collecting())) return;
     }
     push(2 + c, m.header().stamp_ns(), std::move(patches));
   }
@@ -411,9 +416,11 @@ class GoalTransfer {
     withdraw("a new reference: no goal yet (vigor op goal)");
     ctx_.health().set_stat("has_reference", 1);
     ctx_.health().set_stat("references_taken", static_cast<double>(++references_taken_));
-    spdlog::info("reference taken: {} / {} targets, {} / {} patches, kept in {}",
-                 mean.targets[0].size(), mean.targets[1].size(), mean.effector[0].size(),
-                 mean.effector[1].size(), config_.reference_file);
+    spdlog::info(
+        "reference taken: {} / {} targets, {} / {} patches, kept in {} ({} complete "
+        "exposures so far, {} incomplete)",
+        mean.targets[0].size(), mean.targets[1].size(), mean.effector[0].size(),
+        mean.effector[1].size(), config_.reference_file, pairer_.paired(), pairer_.unpaired());
   }
 
   StereoObservation ideal(const StereoObservation& o) const {
@@ -529,7 +536,7 @@ class GoalTransfer {
   std::array<Eigen::Isometry3d, 2> camera_from_base_;
   std::string targets_hash_, patches_hash_;
   GoalOptions goal_options_;
-  std::int64_t monitor_period_ns_ = 0;
+  std::int64_t monitor_period_ns_ = 0, collect_period_ns_ = 0;
   std::atomic<bool> armed_{false};
 
   std::mutex mutex_;  // everything below

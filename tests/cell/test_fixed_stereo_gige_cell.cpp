@@ -1,6 +1,6 @@
 // The fixed-stereo cell with its rig behind the GigE Vision stack
 // (deploy/cell-fixed-stereo-gige.yaml: two gige_sim on 127.0.0.2 and 127.0.0.3, two camera_gige)
-// driven through the paper's §4.1 experiment (deploy/demo-fixed-stereo.yaml), as
+// driven through the paper's §4.1 experiment (deploy/demo-fixed-stereo-registered.yaml), as
 // test_fixed_stereo_cell drives the stereo_sim cell. The two cameras' frames of one exposure must
 // pair in the servo: their stamps are the same grid instant, crossing Aravis as the frames' device
 // timestamps. The launch runs in a network namespace of the test's own whose lo carries the two
@@ -58,9 +58,11 @@ TEST(FixedStereoGigeCell, ServoesHomeThroughGigEVisionWithPairedFrames) {
   std::string all, result;
   runtime::ChildProcess launch(runtime::ProcessSpec{
       {test::bin("vigor"), "launch", source_dir() + "/deploy/cell-fixed-stereo-gige.yaml",
-       source_dir() + "/deploy/demo-fixed-stereo.yaml", "--domain",
+       source_dir() + "/deploy/demo-fixed-stereo-registered.yaml", "--domain",
        std::to_string(test::domain_id())},
       {{"VIGOR_RUN_DIR", dir.string()},
+       {"VIGOR_GOAL_SOURCE", "taught"},
+       {"VIGOR_ARM_INTERLOCKS", "none"},
        {"VIGOR_CONTROLLER_PORT", std::to_string(31000 + test::domain_id())}},
       [&](const std::string& line) {
         std::lock_guard lock(mutex);
