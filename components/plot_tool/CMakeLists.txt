@@ -9,5 +9,6 @@ vigor_add_library(vigor_plot_tool
           lib/src/image_points_plot.cpp lib/src/tracker_plot.cpp lib/src/latency_plot.cpp
           lib/src/plot_cli.cpp
   PUBLIC_DEPS vigor_plot_tool_chart Eigen3::Eigen
-  DEPS vigor_mcap vigor_msgs vigor_msg_convert vigor_pose_servo CLI11::CLI11 spdlog::spdlog)
+  DEPS vigor_mcap vigor_msgs vigor_msg_convert vigor_pose_servo vigor_kinematics CLI11::CLI11
+       spdlog::spdlog)
 vigor_add_executable(vigor_plot SOURCES main.cpp DEPS vigor_plot_tool spdlog::spdlog)

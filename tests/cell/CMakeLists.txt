@@ -23,7 +23,7 @@ vigor_add_gtest(test_fixed_stereo_cell SOURCES test_fixed_stereo_cell.cpp
        nlohmann_json::nlohmann_json
   LABELS integration safety TIMEOUT 400 RUN_SERIAL)
 add_dependencies(test_fixed_stereo_cell vigor robot_sim robot_gateway stereo_sim marker_tracker
-  ibvs_servo fixed_stereo_demo goal_transfer vigor_record)
+  ibvs_servo fixed_stereo_demo goal_transfer vigor_record vigor_plot)
 
 # The same experiment with the rig behind GigE Vision (cell-fixed-stereo-gige.yaml), in a network
 # namespace of the test's own whose lo carries 127.0.0.2 and 127.0.0.3 (root, else skipped).

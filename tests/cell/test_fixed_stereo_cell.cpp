@@ -15,6 +15,7 @@
 #include "vigor/runtime/process.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/sim_camera/rig_view.hpp"
+#include "vigor/test/run_command.hpp"
 #include "vigor/test/test_env.hpp"
 
 using namespace vigor;
@@ -77,6 +78,26 @@ TEST(FixedStereoCell, ReachesTheTaughtPoseOnAMovedWorkpieceThroughTheHomography)
   EXPECT_TRUE(run.status->success()) << run.status->describe() << "\n" << run.all;
   EXPECT_NE(run.all.find("stereo_sim: the part moved"), std::string::npos) << run.all;
   EXPECT_NE(run.all.find("'goal_transfer' stopped cleanly"), std::string::npos);
+
+  // vigor plot on this real recording: Fig. 7 from the joints (no tracked pose in this cell),
+  // Fig. 8 per camera against goal_transfer's goal.
+  const auto recording = run_dir("demo-fixed-stereo.yaml") / "demo-fixed-stereo.mcap";
+  const auto plots = run_dir("plots");
+  const test::CommandResult plot =
+      test::run_command({test::bin("vigor"), "plot", recording.string(), "-o", plots.string()});
+  ASSERT_EQ(plot.exit_code(), 0) << plot.output;
+  EXPECT_NE(plot.output.find("fig7_convergence.png: 7 joints"), std::string::npos) << plot.output;
+  EXPECT_NE(plot.output.find("flange (forward kinematics) vs its final pose"), std::string::npos)
+      << plot.output;
+  for (const std::string camera : {"left", "right"}) {
+    EXPECT_TRUE(std::filesystem::exists(plots / ("fig8_points_" + camera + ".png")));
+    const auto at = plot.output.find("largest distance to the goal (goal/" + camera + "/points)");
+    ASSERT_NE(at, std::string::npos) << plot.output;
+    // "... -> 0.05 px": the distance at the end of the recording.
+    const auto arrow = plot.output.find("-> ", at);
+    ASSERT_NE(arrow, std::string::npos) << plot.output;
+    EXPECT_LT(std::stod(plot.output.substr(arrow + 3)), 0.2) << plot.output;
+  }
 }
 
 TEST(FixedStereoCell, ServoesHomeToTheRegisteredImagePosition) {

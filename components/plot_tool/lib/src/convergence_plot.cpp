@@ -1,12 +1,14 @@
 // Paper Fig. 7: "3D convergence in joint space (left) and in Cartesian space (right)". Here the
 // panels are stacked on one time axis, so that the robot-mode band and the stop markers line up
 // with every curve: joints (deg, relative to their final value), translation error (mm) and
-// rotation error (deg), eqs. 13-15 against the taught target when known.
+// rotation error (deg), eqs. 13-15 against the taught target when known; in a recording without
+// tracked poses (the fixed-stereo cell), the flange's from the joints against its final pose.
 #include <spdlog/fmt/fmt.h>
 
 #include <cmath>
 #include <limits>
 #include <map>
+#include <vigor/kinematics/rx90.hpp>
 #include <vigor/pose_servo/pose_servo_law.hpp>
 
 #include "plot_common.hpp"
@@ -37,6 +39,36 @@ CartesianError cartesian_error(const Recording& r, const Eigen::Isometry3d& refe
     const pose_servo::PoseError error = pose_servo::pose_error(*p.camera_from_object, reference);
     e.mm.push_back(error.translation_m() * 1e3);
     e.deg.push_back(error.rotation_rad() * kDegPerRad);
+  }
+  return e;
+}
+
+// Without a tracked pose (the fixed-stereo cell: its cameras watch the robot, not from it), the
+// flange by the RX90's forward kinematics of the reported joints, against its final pose: the
+// paper's Fig. 7 right, "3D convergence in Cartesian space".
+CartesianError flange_error(const Recording& r) {
+  CartesianError e;
+  const auto arm = kinematics::rx90_model();
+  auto flange = [&](const std::vector<double>& q) -> std::optional<Eigen::Isometry3d> {
+    if (q.size() < 6) return std::nullopt;
+    kinematics::JointVector v;
+    for (int i = 0; i < 6; ++i) v(i) = q[static_cast<std::size_t>(i)];
+    if (!v.allFinite()) return std::nullopt;
+    return arm.base_from_flange(v);
+  };
+  const auto final_pose = flange(r.joints.back().position);
+  if (!final_pose) return e;
+  for (const auto& sample : r.joints) {
+    const auto T = flange(sample.position);
+    e.t.push_back(sample.t);
+    if (!T) {
+      e.mm.push_back(kNaN);
+      e.deg.push_back(kNaN);
+      continue;
+    }
+    e.mm.push_back((T->translation() - final_pose->translation()).norm() * 1e3);
+    e.deg.push_back(Eigen::AngleAxisd(T->linear() * final_pose->linear().transpose()).angle() *
+                    kDegPerRad);
   }
   return e;
 }
@@ -124,8 +156,7 @@ PlotResult plot_convergence(const Recording& r, const PlotOptions& options) {
   rotation.log_y(options.log_error);
   // A target file beside a recording without tracked poses (the fixed-stereo cell's run folder
   // also holds the eye-in-hand one's target) has nothing to be compared with.
-  const CartesianError e =
-      reference ? cartesian_error(r, *reference) : CartesianError{};
+  const CartesianError e = reference ? cartesian_error(r, *reference) : CartesianError{};
   if (reference && !e.t.empty()) {
     const std::string against =
         options.target ? "vs taught target" + (options.target_origin.empty()
@@ -140,6 +171,15 @@ PlotResult plot_convergence(const Recording& r, const PlotOptions& options) {
         fmt::format("tracked pose {}: peak {:.2f} mm at {:.2f} s, {:.2f} deg at {:.2f} s; "
                     "last {:.3f} mm, {:.3f} deg",
                     against, mm.peak, mm.peak_t, deg.peak, deg.peak_t, mm.last, deg.last));
+  } else if (const CartesianError f = has_joints ? flange_error(r) : CartesianError{};
+             !f.t.empty()) {
+    const std::string what = "flange (forward kinematics) vs its final pose";
+    translation.add(Series{what, f.t, f.mm, palette(0)});
+    rotation.add(Series{what, f.t, f.deg, palette(0)});
+    const Extent mm = extent(f.t, f.mm, w.from, w.to);
+    const Extent deg = extent(f.t, f.deg, w.from, w.to);
+    parts.push_back(fmt::format("{}: peak {:.2f} mm at {:.2f} s, {:.2f} deg at {:.2f} s", what,
+                                mm.peak, mm.peak_t, deg.peak, deg.peak_t));
   } else {
     const std::string why = missing_topic(r, options.topics.pose, "vigor::msg::TrackedPose");
     translation.note("no tracked pose: " + why);
