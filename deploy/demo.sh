@@ -66,5 +66,5 @@ run_cell() {
 }
 echo "demo: 1/2 eye-in-hand (paper §2)"
 run_cell eye_in_hand_demo "$root/deploy/cell-eye-in-hand.yaml" "$root/deploy/demo-eye-in-hand.yaml"
-echo "demo: 2/2 fixed stereo (paper §3-4.1)"
+echo "demo: 2/2 fixed stereo, the goal through the projective homography (paper §3-4.2)"
 run_cell fixed_stereo_demo "$root/deploy/cell-fixed-stereo.yaml" "$root/deploy/demo-fixed-stereo.yaml"

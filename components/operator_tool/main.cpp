@@ -128,6 +128,7 @@ struct Options {
   std::string stat = "converged";
   double threshold = 1.0;
   bool once = false;
+  bool wait_arrival = false;
   std::vector<std::string> move_target;  // a stored position's name, or 6 joint angles
   std::string position_name;
   std::string positions_file = operator_tool::default_positions_file();
@@ -180,6 +181,34 @@ int store_position(runtime::Participant& p, const Options& o) {
   for (double v : q) std::cout << " " << v;
   std::cout << "\n";
   return 0;
+}
+
+// After a MOVE_TO: the gateway's mode goes MOVING and back to DISARMED on arrival; any other
+// end (a latched stop, a refusal that never starts the move) is a failure, with its reason.
+int wait_for_move(CellView& view, double timeout_s) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto until = start + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::duration<double>(timeout_s));
+  bool moving = false;
+  while (std::chrono::steady_clock::now() < until) {
+    const auto robot = view.robot();
+    if (robot) {
+      if (robot->mode() == msg::ROBOT_MOVING) moving = true;
+      if (moving && robot->mode() == msg::ROBOT_DISARMED) return 0;
+      if (robot->mode() == msg::ROBOT_FAULT) {
+        spdlog::error("the move stopped: {}", robot->stop_reason().to_string());
+        return 1;
+      }
+      if (!moving && std::chrono::steady_clock::now() - start > std::chrono::seconds(3)) {
+        spdlog::error("the move did not start (robot {}: see robot_gateway's log)",
+                      runtime::robot_mode_name(robot->mode()));
+        return 1;
+      }
+    }
+    if (runtime::StopSignal::wait_for(std::chrono::milliseconds(20))) return 1;
+  }
+  spdlog::error("timeout: the move did not end within {} s", timeout_s);
+  return 1;
 }
 
 int send(runtime::Participant& p, msg::OperatorAction action, const Options& o,
@@ -287,6 +316,10 @@ int main(int argc, char** argv) {
   move_to->add_option("position", o.move_target, "a stored position's name, or 6 joint angles, rad")
       ->required()
       ->expected(1, 6);
+  move_to->add_flag("--wait", o.wait_arrival,
+                    "Return when the move has ended (the gateway is disarmed again), exit 1 if it "
+                    "stopped otherwise or took longer than --timeout");
+  move_to->add_option("--timeout", o.timeout_s, "Seconds allowed with --wait")->capture_default_str();
   auto* store =
       app.add_subcommand("store-position", "Store the robot's current joint position under a name");
   store->add_option("name", o.position_name, "Name (a letter, then letters, digits, _ or -)")
@@ -383,7 +416,12 @@ int main(int argc, char** argv) {
     if (teach->parsed()) return send(participant, msg::OP_TEACH, o);
     if (jog_joint->parsed()) return send(participant, msg::OP_JOG_JOINT, o, o.duration_s);
     if (jog_cart->parsed()) return send(participant, msg::OP_JOG_CARTESIAN, o, o.duration_s);
-    if (move_to->parsed()) return send(participant, msg::OP_MOVE_TO, o);
+    if (move_to->parsed()) {
+      if (!o.wait_arrival) return send(participant, msg::OP_MOVE_TO, o);
+      CellView view(participant);
+      if (const int rc = send(participant, msg::OP_MOVE_TO, o); rc != 0) return rc;
+      return wait_for_move(view, o.timeout_s);
+    }
     if (store->parsed()) return store_position(participant, o);
     if (set_pose->parsed()) return send(participant, msg::OP_SET_POSE, o);
     if (turntable->parsed()) return send(participant, msg::OP_STEP_TURNTABLE, o);

@@ -55,8 +55,13 @@ const std::set<std::string> kRunAsWritten = {
     "--timeout 60",
     "build/bin/vigor calibrate-rig --patches deploy/models/effector_patches.yaml --poses 8 -o "
     "$VIGOR_RUN_DIR/rig.yaml",
-    "build/bin/vigor op teach --target ibvs_servo",
-    "build/bin/vigor op move-to 0.05 -0.40 -1.87 0.08 -0.83 0.10",
+    "build/bin/vigor op move-to 0 -0.8798 -1.7722 0 -0.4896 0 --wait",
+    "build/bin/vigor op teach --target goal_transfer",
+    "build/bin/vigor op wait --component goal_transfer --stat references_taken --at-least 1 "
+    "--timeout 30",
+    "build/bin/vigor op move-to 0.05 -0.85 -1.72 0.08 -0.55 0.10 --wait",
+    "build/bin/vigor op goal",
+    "build/bin/vigor op wait --component goal_transfer --stat goal_ready --at-least 1 --timeout 30",
     "build/bin/vigor op wait --component ibvs_servo --stat converged --timeout 60",
     "mkdir -p build/run/stereo-1",
     "VIGOR_RUN_DIR=build/run/stereo-1 build/bin/vigor launch deploy/cell-fixed-stereo.yaml "
@@ -84,6 +89,7 @@ const std::set<std::string> kRunAsWritten = {
     "build/bin/vigor_experiment fixed_marker_precision --json",
     "build/bin/vigor_experiment fixed_repeatability --json",
     "build/bin/vigor_experiment fixed_stereo_vs_mono --json",
+    "build/bin/vigor_experiment fixed_homography_convergence --json",
     // components/plot_tool/README.md
     "vigor plot build/run/demo-*/demo.mcap --out build/run/plots --log-error",
 };
