@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -213,7 +214,24 @@ int wait_for_move(CellView& view, double timeout_s) {
 
 int send(runtime::Participant& p, msg::OperatorAction action, const Options& o,
          double repeat_for_s = 0) {
+  // A command for one component waits until that component's heartbeat is heard: its
+  // participant is discovered then, and its reader of operator/command with it. (In a cell of
+  // seven command readers, the 500 ms quiet rule below alone once sent a MOVE_TO that the
+  // gateway, discovered last on a loaded host, never got.)
+  std::atomic<bool> target_heard{o.target.empty()};
+  runtime::Subscriber<msg::Health> health(p, "health", QosKind::kLatched,
+                                          [&](const msg::Health& m, const runtime::SampleMeta&) {
+                                            if (m.name().to_string() == o.target)
+                                              target_heard = true;
+                                          });
   runtime::Publisher<msg::OperatorCommand> pub(p, "operator/command", QosKind::kEvent);
+  const auto heard_until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!target_heard && std::chrono::steady_clock::now() < heard_until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!target_heard) {
+    spdlog::warn("no heartbeat from {} in 5 s: sending anyway", o.target);
+  }
   // Wait for the subscribers to match: a command sent into the void is lost.
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (pub.matched() == 0 && std::chrono::steady_clock::now() < until) {
@@ -319,7 +337,8 @@ int main(int argc, char** argv) {
   move_to->add_flag("--wait", o.wait_arrival,
                     "Return when the move has ended (the gateway is disarmed again), exit 1 if it "
                     "stopped otherwise or took longer than --timeout");
-  move_to->add_option("--timeout", o.timeout_s, "Seconds allowed with --wait")->capture_default_str();
+  move_to->add_option("--timeout", o.timeout_s, "Seconds allowed with --wait")
+      ->capture_default_str();
   auto* store =
       app.add_subcommand("store-position", "Store the robot's current joint position under a name");
   store->add_option("name", o.position_name, "Name (a letter, then letters, digits, _ or -)")

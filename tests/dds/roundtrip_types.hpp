@@ -78,6 +78,7 @@ inline vigor::msg::ImagePoints sample_image_points() {
     p.u(100.25 + i);
     p.v(200.5 - i);
     p.valid(i != 2);
+    p.sigma(0.03 * i);
     m.points().push_back(p);
   }
   return m;

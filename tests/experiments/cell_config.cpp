@@ -5,10 +5,10 @@
 #include <set>
 #include <vector>
 
+#include "vigor/edge_tracker/tracker_parameters.hpp"
 #include "vigor/geometry/se3.hpp"
 #include "vigor/launch/launch_file.hpp"
 #include "vigor/runtime/parameters.hpp"
-#include "vigor/edge_tracker/tracker_parameters.hpp"
 
 namespace vigor::experiments {
 
@@ -146,8 +146,8 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
     declare_servo_gains(p, c.gains);
     apply(p, parameter_arguments_of(file, "pose_servo"),
           {"pose_topic", "screw_topic", "command_topic", "target_file", "model_file",
-           "camera_info_file", "calibration.camera_from_flange", "pose_timeout_ms", "screw_deadline_ms",
-           "idle_rate_hz"},
+           "camera_info_file", "calibration.camera_from_flange", "pose_timeout_ms",
+           "screw_deadline_ms", "idle_rate_hz"},
           where("pose_servo"));
   }
   return c;

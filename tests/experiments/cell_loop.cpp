@@ -3,9 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "vigor/edge_tracker/bsp_visibility.hpp"
 #include "vigor/kinematics/rx90.hpp"
 #include "vigor/scene/model.hpp"
-#include "vigor/edge_tracker/bsp_visibility.hpp"
 
 namespace vigor::experiments {
 
@@ -23,7 +23,9 @@ controller_link::JointArray to_array(const JointVector& v) {
   return a;
 }
 
-JointVector to_joints(const controller_link::JointArray& a) { return Eigen::Map<const JointVector>(a.data()); }
+JointVector to_joints(const controller_link::JointArray& a) {
+  return Eigen::Map<const JointVector>(a.data());
+}
 
 edge_tracker::EdgeTracker make_tracker(const CellLoopConfig& c) {
   return edge_tracker::EdgeTracker(
@@ -103,7 +105,8 @@ void CellLoop::deliver(const PendingFrame& frame) {
     last_good_ = frame.result.camera_from_object;
     teach_window_.add(*last_good_);
     if (target_) {
-      const pose_servo::ServoCommand c = pose_servo::compute_command(*last_good_, *target_, config_.gains);
+      const pose_servo::ServoCommand c =
+          pose_servo::compute_command(*last_good_, *target_, config_.gains);
       screw.twist = c.twist;
       converged_ = c.converged;
     }

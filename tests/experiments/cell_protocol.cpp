@@ -10,8 +10,8 @@ namespace vigor::experiments {
 
 namespace {
 
-using robot_gateway::Mode;
 using kinematics::JointVector;
+using robot_gateway::Mode;
 
 constexpr double kDeg = std::numbers::pi / 180;
 

@@ -69,8 +69,8 @@ class Load {
   std::vector<std::thread> threads_;
 };
 
-json run_case(const std::string& name, double duration_s, int realtime_priority,
-             int memory_threads, bool disk) {
+json run_case(const std::string& name, double duration_s, int realtime_priority, int memory_threads,
+              bool disk) {
   test::RobotCell cell({{}, {"controller.state_timeout_ms=100"}, "", false, realtime_priority});
   cell.arm();
   test::Repeating servo(40ms, [&] { cell.publish_screw({0, 0, 0, 0, 0, 0}); });

@@ -190,7 +190,8 @@ json eye_in_hand_repeatability(const ExperimentOptions& options) {
       if (cell.tracked_pose()) {
         const auto drift = tracker_bias_change(cell, taught_truth);
         // What the servo still sees at the end (its error, eqs. 13-15).
-        const pose_servo::PoseError seen = pose_servo::pose_error(*cell.tracked_pose(), *cell.target());
+        const pose_servo::PoseError seen =
+            pose_servo::pose_error(*cell.tracked_pose(), *cell.target());
         entry.update({{"tracker_bias_change_mm", drift.translation_m * 1e3},
                       {"tracker_bias_change_deg", drift.rotation_rad / kDeg},
                       {"servo_error_mm", seen.translation_m() * 1e3},

@@ -24,13 +24,13 @@
 #include <random>
 
 #include "experiment_registry.hpp"
+#include "fixed_stereo_world.hpp"
 #include "scenes.hpp"
 #include "vigor/goal_transfer/goal_computation.hpp"
 #include "vigor/kinematics/rx90.hpp"
 #include "vigor/marker_tracker/patch_tracker.hpp"
 #include "vigor/projective/least_squares.hpp"
 #include "vigor/projective/refusal.hpp"
-#include "vigor/runtime/parameters.hpp"
 #include "vigor/sim_camera/rig_view.hpp"
 #include "vigor/stereo/ideal_pixels.hpp"
 #include "vigor/stereo/rig_calibration.hpp"
@@ -46,24 +46,6 @@ using kinematics::JointVector;
 using nlohmann::json;
 
 constexpr double kDeg = M_PI / 180;
-
-unsigned seed_of(const ExperimentOptions& o) {
-  const double s = o.parameter("seed");
-  return s > 0 ? static_cast<unsigned>(s) : o.seed;
-}
-
-sim_camera::RigViewConfig rig_config(const ExperimentOptions& o) {
-  sim_camera::RigViewConfig c;
-  runtime::Parameters p("fixed homography experiment");
-  c.declare(p);
-  p.load_file(source_path("deploy/config/fixed-stereo-cell.yaml"));
-  p.set_override(("model_file=" + source_path("deploy/models/hull_block.obj")).c_str());
-  p.set_override(("patches_file=" + source_path("deploy/models/effector_patches.yaml")).c_str());
-  p.set_override(("targets_file=" + source_path("deploy/models/workpiece_targets.yaml")).c_str());
-  p.set_override(("render.seed=" + std::to_string(seed_of(o))).c_str());
-  p.set_override(("render.noise_sigma=" + std::to_string(o.parameter("noise_sigma"))).c_str());
-  return c;
-}
 
 // The rig's two cameras as the calibration believes them, and the truth's.
 struct Cameras {
@@ -380,7 +362,7 @@ JointVector taught_joints() {
 }
 
 json homography_convergence(const ExperimentOptions& o) {
-  const auto config = rig_config(o);
+  const auto config = fixed_stereo_world(o);
   const auto calibration =
       stereo::load_rig_calibration(source_path("deploy/config/fixed-stereo-rig-calibration.yaml"));
   const int runs = o.runs > 0 ? o.runs : 10;

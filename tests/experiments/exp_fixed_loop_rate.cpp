@@ -39,14 +39,17 @@ json run_rate(double camera_hz, double duration_s, int domain, unsigned seed) {
   std::mutex log_mutex;
   std::string log;
   auto start = [&](std::vector<std::string> argv) {
-    processes.push_back(std::make_unique<ChildProcess>(ProcessSpec{
-        std::move(argv), {}, [&](const std::string& line) {
-          std::lock_guard lock(log_mutex);
-          log += line + "\n";
-        },
-        {}}));
+    processes.push_back(std::make_unique<ChildProcess>(ProcessSpec{std::move(argv),
+                                                                   {},
+                                                                   [&](const std::string& line) {
+                                                                     std::lock_guard lock(
+                                                                         log_mutex);
+                                                                     log += line + "\n";
+                                                                   },
+                                                                   {}}));
   };
-  const std::string calibration = "calibration_file=" + d + "/config/fixed-stereo-rig-calibration.yaml";
+  const std::string calibration =
+      "calibration_file=" + d + "/config/fixed-stereo-rig-calibration.yaml";
   const std::string patches = "patches_file=" + d + "/models/effector_patches.yaml";
   start({test::bin("robot_sim"), "--set", "link.port=" + port});
   start({test::bin("robot_gateway"), "--domain", dom, "--set", "controller.port=" + port, "--set",
@@ -62,10 +65,12 @@ json run_rate(double camera_hz, double duration_s, int domain, unsigned seed) {
   runtime::Participant participant(
       runtime::ParticipantOptions{"fixed_loop_rate", domain, "", "vigor_participant"});
   operator_tool::CellClient cell(participant, "fixed_loop_rate");
-  if (!test::eventually([&] {
-        return cell.stat("marker_tracker.left.visible") == 4 &&
-               cell.stat("marker_tracker.right.visible") == 4 && cell.command_readers() >= 2;
-      }, std::chrono::seconds(30))) {
+  if (!test::eventually(
+          [&] {
+            return cell.stat("marker_tracker.left.visible") == 4 &&
+                   cell.stat("marker_tracker.right.visible") == 4 && cell.command_readers() >= 2;
+          },
+          std::chrono::seconds(30))) {
     throw std::runtime_error("the cell did not come up\n" + log);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(800));

@@ -11,13 +11,13 @@
 #include <random>
 
 #include "experiment_registry.hpp"
+#include "fixed_stereo_world.hpp"
 #include "scenes.hpp"
 #include "vigor/ibvs_servo/patch_points.hpp"
 #include "vigor/ibvs_servo/stereo_ibvs_law.hpp"
 #include "vigor/kinematics/rx90.hpp"
 #include "vigor/marker_tracker/patch_tracker.hpp"
 #include "vigor/robot_gateway/screw_mapper.hpp"
-#include "vigor/runtime/parameters.hpp"
 #include "vigor/sim_camera/rig_view.hpp"
 #include "vigor/stereo/rig_calibration.hpp"
 
@@ -29,27 +29,13 @@ using nlohmann::json;
 
 constexpr double kDeg = M_PI / 180;
 
-// --set seed=N (or --seed N): the sensor noise and the starts.
-unsigned seed_of(const ExperimentOptions& o) {
-  const double s = o.parameter("seed");
-  return s > 0 ? static_cast<unsigned>(s) : o.seed;
-}
-
 sim_camera::RigViewConfig rig_config(const ExperimentOptions& o) {
-  sim_camera::RigViewConfig c;
-  runtime::Parameters p("fixed stereo experiment");
-  c.declare(p);
-  p.load_file(source_path("deploy/config/fixed-stereo-cell.yaml"));
-  p.set_override(("model_file=" + source_path("deploy/models/hull_block.obj")).c_str());
-  p.set_override(("patches_file=" + source_path("deploy/models/effector_patches.yaml")).c_str());
-  p.set_override(("render.seed=" + std::to_string(seed_of(o))).c_str());
-  p.set_override(("render.noise_sigma=" + std::to_string(o.parameter("noise_sigma"))).c_str());
-  p.set_override(("render.blur_sigma=" + std::to_string(o.parameter("blur_sigma"))).c_str());
   // The rig moved after its calibration (paper §4 moves the rig): the truth turns, the
   // calibration the servo uses stays.
   const double moved = o.parameters.count("rig_moved_deg") ? o.parameter("rig_moved_deg") : 0.0;
-  p.set_override(("rig.azimuth_deg=" + std::to_string(c.rig.azimuth_deg + moved)).c_str());
-  return c;
+  const double azimuth = fixed_stereo_world(o).rig.azimuth_deg;
+  return fixed_stereo_world(o, {"render.blur_sigma=" + std::to_string(o.parameter("blur_sigma")),
+                                "rig.azimuth_deg=" + std::to_string(azimuth + moved)});
 }
 
 // The working pose of the cell: the RX90's ready pose, turned a little.
@@ -87,7 +73,8 @@ json marker_precision(const ExperimentOptions& o) {
   json lines = json::array();
   for (std::size_t c = 0; c < view.camera_count(); ++c) {
     const auto* cal = calibration.find(view.camera(c).name);
-    marker_tracker::PatchTracker tracker(view.patches(), geometry::CameraModel(cal->intrinsics), {});
+    marker_tracker::PatchTracker tracker(view.patches(), geometry::CameraModel(cal->intrinsics),
+                                         {});
     const auto truth = view.patch_pixels(c, q);
     const std::size_t m = view.patches().size();
     std::vector<Eigen::Vector2d> sum(m, Eigen::Vector2d::Zero()), sum2(m, Eigen::Vector2d::Zero());
@@ -146,14 +133,16 @@ HomingResult home(sim_camera::RigView& view, const stereo::RigCalibration& calib
     models.emplace_back(cals.back()->intrinsics);
   }
   std::vector<marker_tracker::PatchTracker> trackers;
-  for (std::size_t i = 0; i < cameras.size(); ++i) trackers.emplace_back(view.patches(), models[i], marker_tracker::PatchTrackerOptions{});
+  for (std::size_t i = 0; i < cameras.size(); ++i)
+    trackers.emplace_back(view.patches(), models[i], marker_tracker::PatchTrackerOptions{});
   // Register the goal: the mean of 10 frames at the target.
   std::vector<std::map<std::uint32_t, Eigen::Vector2d>> goal(cameras.size());
   for (int f = 0; f < 10; ++f) {
     for (std::size_t i = 0; i < cameras.size(); ++i) {
       const auto o = trackers[i].update(view.render(cameras[i], target), f * 40'000'000LL);
       for (const auto& p : o.points) {
-        if (p.valid) goal[i].try_emplace(p.id, Eigen::Vector2d::Zero()).first->second += p.pixel / 10.0;
+        if (p.valid)
+          goal[i].try_emplace(p.id, Eigen::Vector2d::Zero()).first->second += p.pixel / 10.0;
       }
     }
   }
@@ -209,7 +198,8 @@ HomingResult home(sim_camera::RigView& view, const stereo::RigCalibration& calib
   r.joint_rms_deg = dq.norm() / std::sqrt(6.0);
   r.joint_max_deg = dq.cwiseAbs().maxCoeff();
   r.cartesian_mm =
-      (arm.base_from_flange(q).translation() - arm.base_from_flange(target).translation()).norm() * 1e3;
+      (arm.base_from_flange(q).translation() - arm.base_from_flange(target).translation()).norm() *
+      1e3;
   return r;
 }
 
@@ -291,7 +281,9 @@ const Registration repeatability{
     "fixed_repeatability",
     {"homing to a registered image position (paper §4.1) from --runs starts, both cameras: image "
      "error against the true projection, joint and Cartesian error against the registered pose",
-     [](const ExperimentOptions& o) { return homing_lines(o, "fixed_repeatability", {{0, 1}}); },
+     [](const ExperimentOptions& o) {
+       return homing_lines(o, "fixed_repeatability", {{0, 1}});
+     },
      with_homing(kRigParameters)}};
 
 const Registration stereo_vs_mono{

@@ -47,7 +47,7 @@ msg::TrackedPose tracked(double x, uint64_t seq) {
 }
 
 struct Event {
-  int64_t last_command_ns = 0;  // the last screw seen before the kill, or the cut
+  int64_t last_command_ns = 0;          // the last screw seen before the kill, or the cut
   int64_t gateway_last_command_ns = 0;  // the last screw the gateway received (0: unknown)
   int64_t event_ns = 0;
   int64_t window_end_ns = 0;  // before the next run re-arms
@@ -84,25 +84,26 @@ json summarise(const std::string& cause, const std::vector<Event>& events,
     worst_rest_excess_ms = std::max(worst_rest_excess_ms, rest.back() - allowed);
     speed.push_back(t.speed_before);
   }
-  return {{"experiment", "stop_latency"},
-          {"cause", cause},
-          {"runs", events.size()},
-          {"runs_not_measured", not_measured},
-          {"cycle_ms", kCycleMs},
-          {"goal_onset_ms", goal_ms},
-          {"onset_p50_ms", percentile(onset, 0.5)},
-          {"onset_max_ms", onset.empty() ? 0 : *std::max_element(onset.begin(), onset.end())},
-          {"rest_max_ms", rest.empty() ? 0 : *std::max_element(rest.begin(), rest.end())},
-          {"stop_deceleration_rad_s2", decel},
-          {"rest_minus_allowed_max_ms", rest.empty() ? 0 : worst_rest_excess_ms},
-          {"speed_rad_s", percentile(speed, 0.5)},
-          {"onset_ms", onset},
-          // From the last screw the gateway itself received (its Health's last_screw_rx_ns):
-          // without the delivery delay to this program or to the gateway.
-          {"gateway_onset_p50_ms", percentile(gateway_onset, 0.5)},
-          {"gateway_onset_max_ms",
-           gateway_onset.empty() ? 0 : *std::max_element(gateway_onset.begin(), gateway_onset.end())},
-          {"gateway_onset_ms", gateway_onset}};
+  return {
+      {"experiment", "stop_latency"},
+      {"cause", cause},
+      {"runs", events.size()},
+      {"runs_not_measured", not_measured},
+      {"cycle_ms", kCycleMs},
+      {"goal_onset_ms", goal_ms},
+      {"onset_p50_ms", percentile(onset, 0.5)},
+      {"onset_max_ms", onset.empty() ? 0 : *std::max_element(onset.begin(), onset.end())},
+      {"rest_max_ms", rest.empty() ? 0 : *std::max_element(rest.begin(), rest.end())},
+      {"stop_deceleration_rad_s2", decel},
+      {"rest_minus_allowed_max_ms", rest.empty() ? 0 : worst_rest_excess_ms},
+      {"speed_rad_s", percentile(speed, 0.5)},
+      {"onset_ms", onset},
+      // From the last screw the gateway itself received (its Health's last_screw_rx_ns):
+      // without the delivery delay to this program or to the gateway.
+      {"gateway_onset_p50_ms", percentile(gateway_onset, 0.5)},
+      {"gateway_onset_max_ms",
+       gateway_onset.empty() ? 0 : *std::max_element(gateway_onset.begin(), gateway_onset.end())},
+      {"gateway_onset_ms", gateway_onset}};
 }
 
 json stop_latency(const ExperimentOptions& options) {
@@ -245,7 +246,9 @@ const Registration registration{
     {"servo killed / controller link cut while the arm moves at the servo's limit (processes)",
      stop_latency,
      {{"realtime_priority",
-       {50, "SCHED_FIFO priority of robot_sim and the gateway's controller link thread (0: normal), as the cell"}}}}};
+       {50,
+        "SCHED_FIFO priority of robot_sim and the gateway's controller link thread (0: normal), as "
+        "the cell"}}}}};
 
 }  // namespace
 }  // namespace vigor::experiments

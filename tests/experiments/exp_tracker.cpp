@@ -8,20 +8,19 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
-
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
 #include <vigor/geometry/se3.hpp>
 #include <vigor/scene/model.hpp>
 #include <vigor/scene/renderer.hpp>
-#include <vigor/edge_tracker/bsp_visibility.hpp>
-#include <vigor/edge_tracker/edge_tracker.hpp>
 
 #include "experiment_registry.hpp"
 #include "scenes.hpp"
 
 using namespace vigor;
 using experiments::ExperimentOptions;
-using experiments::PoseError;
 using experiments::pose_error;
+using experiments::PoseError;
 using nlohmann::json;
 
 namespace {
@@ -29,12 +28,12 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180;
 constexpr double kStartMm = 5.0, kStartDeg = 2.0;  // issue 3: start at least 5 mm / 2 deg off
 
-
 json tracker_jitter(const ExperimentOptions& options) {
   const int frames = options.frames > 0 ? options.frames : 100;
   const int skip = 10;  // convergence from the start offset: done after 3-5 frames
   if (frames <= skip + 1) throw std::runtime_error("--frames: tracker_jitter needs more than 11");
-  const scene::Model model = scene::load_obj(experiments::source_path("deploy/models/ship_part.obj"));
+  const scene::Model model =
+      scene::load_obj(experiments::source_path("deploy/models/ship_part.obj"));
   const geometry::CameraModel camera{geometry::CameraIntrinsics{}};  // 640x480, f 800
   // 0.30 m from an aim point on the plate, oblique (square-on is nearly degenerate in depth). At
   // 0.30 m the whole part does not fit in the view; aimed at its centre, both ends of the
@@ -95,7 +94,8 @@ json tracker_sequence(const ExperimentOptions& options) {
   experiments::TrajectorySpec spec;
   if (options.frames > 0) spec.frames = options.frames;
   const experiments::Trajectory path = experiments::make_trajectory(spec);
-  const scene::Model model = scene::load_obj(experiments::source_path("deploy/models/ship_part.obj"));
+  const scene::Model model =
+      scene::load_obj(experiments::source_path("deploy/models/ship_part.obj"));
   const geometry::CameraModel camera{geometry::CameraIntrinsics{}};
   scene::RenderOptions clear;  // noise sigma 2, textured table clutter (the defaults)
   clear.noise_sigma = 2.0;
@@ -108,7 +108,8 @@ json tracker_sequence(const ExperimentOptions& options) {
   scene::SceneRenderer occluding_renderer(model, camera, occluded);
 
   edge_tracker::EdgeTracker tracker(std::make_shared<edge_tracker::BspVisibility>(model), camera);
-  tracker.initialise(experiments::offset_pose(path.camera_from_object.front(), kStartMm, kStartDeg));
+  tracker.initialise(
+      experiments::offset_pose(path.camera_from_object.front(), kStartMm, kStartDeg));
   const int warm_up = tracker.config().frames_to_confirm;  // INITIALISING by design
 
   int tracking = 0, lost = 0, success = 0, false_good = 0;
@@ -121,11 +122,13 @@ json tracker_sequence(const ExperimentOptions& options) {
     const cv::Mat image = (occlude ? occluding_renderer : renderer).render(truth).image;
     const auto t0 = std::chrono::steady_clock::now();
     const edge_tracker::TrackResult r = tracker.track(image);
-    tracking_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    tracking_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const PoseError e = pose_error(r.camera_from_object, truth);
     if (r.status == edge_tracker::TrackStatus::kLost) {
       ++lost;
-      if (first_lost_reason.empty()) first_lost_reason = "frame " + std::to_string(i) + ": " + r.reason;
+      if (first_lost_reason.empty())
+        first_lost_reason = "frame " + std::to_string(i) + ": " + r.reason;
     }
     if (r.status != edge_tracker::TrackStatus::kTracking) continue;
     ++tracking;
@@ -161,7 +164,8 @@ json tracker_sequence(const ExperimentOptions& options) {
 }
 
 const experiments::Registration jitter_registration{
-    "tracker_jitter", {"still scene at 0.30 m, sigma 2 noise, 100 frames (paper §2.5.1)", tracker_jitter}};
+    "tracker_jitter",
+    {"still scene at 0.30 m, sigma 2 noise, 100 frames (paper §2.5.1)", tracker_jitter}};
 const experiments::Registration sequence_registration{
     "tracker_sequence",
     {"moving camera, noise, clutter, 20 % occlusion in the middle of the run", tracker_sequence}};

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <vigor/scene/model.hpp>
-#include <vigor/scene/renderer.hpp>
 #include <vigor/edge_tracker/bsp_visibility.hpp>
 #include <vigor/edge_tracker/edge_tracker.hpp>
+#include <vigor/scene/model.hpp>
+#include <vigor/scene/renderer.hpp>
 
 #include "experiment_registry.hpp"
 #include "scenes.hpp"
@@ -55,7 +55,7 @@ Run track_sequence(const scene::Model& model, const experiments::Trajectory& pat
   // 5 % error, and the images' information soon outweighs it.
   config.solver.intrinsics_prior_px = 50;
   edge_tracker::EdgeTracker tracker(std::make_shared<edge_tracker::BspVisibility>(model),
-                                geometry::CameraModel(start_k), config);
+                                    geometry::CameraModel(start_k), config);
   tracker.initialise(
       experiments::offset_pose(path.camera_from_object.front(), kStartMm, kStartDeg));
   renderer.reset_noise(1);

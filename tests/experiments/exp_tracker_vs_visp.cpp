@@ -22,10 +22,10 @@
 #include "experiment_registry.hpp"
 
 #ifdef VIGOR_HAVE_VISP
-#include <vigor/scene/model.hpp>
-#include <vigor/scene/renderer.hpp>
 #include <vigor/edge_tracker/bsp_visibility.hpp>
 #include <vigor/edge_tracker/edge_tracker.hpp>
+#include <vigor/scene/model.hpp>
+#include <vigor/scene/renderer.hpp>
 
 #include "scenes.hpp"
 #include "visp_edge_tracker.hpp"

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
-
 #include <vigor/geometry/se3.hpp>
 
 namespace vigor::experiments {
@@ -70,11 +69,12 @@ Trajectory make_trajectory(const TrajectorySpec& spec) {
   Eigen::Isometry3d previous = path_at(0, spec);
   for (double u = kStep; u < span; u += kStep) {
     const Eigen::Isometry3d pose = path_at(u, spec);
-    const Eigen::Vector3d eye_a = previous.inverse().translation(), eye_b = pose.inverse().translation();
+    const Eigen::Vector3d eye_a = previous.inverse().translation(),
+                          eye_b = pose.inverse().translation();
     peak_speed_per_u = std::max(peak_speed_per_u, (eye_b - eye_a).norm() / kStep);
-    peak_rate_per_u = std::max(
-        peak_rate_per_u,
-        geometry::so3_log(pose.linear() * previous.linear().transpose()).norm() / kStep);
+    peak_rate_per_u =
+        std::max(peak_rate_per_u,
+                 geometry::so3_log(pose.linear() * previous.linear().transpose()).norm() / kStep);
     previous = pose;
   }
   // Phase per second so that neither limit is exceeded anywhere on the path.
@@ -91,9 +91,9 @@ Trajectory make_trajectory(const TrajectorySpec& spec) {
     trajectory.max_distance = std::max(trajectory.max_distance, distance);
     if (i > 0) {
       const Eigen::Isometry3d& before = trajectory.camera_from_object.back();
-      trajectory.peak_speed = std::max(
-          trajectory.peak_speed,
-          (pose.inverse().translation() - before.inverse().translation()).norm() / dt);
+      trajectory.peak_speed =
+          std::max(trajectory.peak_speed,
+                   (pose.inverse().translation() - before.inverse().translation()).norm() / dt);
       trajectory.peak_rate_deg = std::max(
           trajectory.peak_rate_deg,
           geometry::so3_log(pose.linear() * before.linear().transpose()).norm() / kDeg / dt);

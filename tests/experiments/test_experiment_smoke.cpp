@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "run_process.hpp"
 
@@ -23,6 +24,42 @@ TEST(ExperimentSmoke, ShortTrackerSequenceTracksWithoutFalseGood) {
   EXPECT_LT(result.at("mean_translation_mm").get<double>(), 2.0);
 }
 
+// fixed_homography_convergence in short (2 runs): the goal through H from 12 well-spread targets
+// lands within 1 mm with the rig rigid and re-pointed, where the Euclidean baseline, whose
+// calibration no longer holds for the re-pointed rig, misses; five targets are refused.
+TEST(ExperimentSmoke, ShortHomographyConvergence) {
+  const ProcessResult run =
+      run_process(bin_dir() + "/vigor_experiment fixed_homography_convergence --runs 2 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::istringstream lines(run.output);
+  std::string line;
+  int checked = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j.contains("summary")) {
+      EXPECT_GT(j.at("detector_sigma_px").get<double>(), 0.0);
+      continue;
+    }
+    const std::string method = j.at("method"), rig = j.at("rig"), spread = j.at("spread");
+    const int points = j.at("points");
+    if (method == "projective" && points == 5) {
+      EXPECT_EQ(j.at("runs"), 0) << line;
+      ++checked;
+    }
+    if (points == 12 && spread == "well") {
+      ASSERT_EQ(j.at("runs"), 2) << line;
+      const double mm = j.at("cartesian_mm");
+      if (method == "projective") {
+        EXPECT_LT(mm, 1.0) << line;
+      } else if (rig == "repointed") {
+        EXPECT_GT(mm, 1.0) << line;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 8) << run.output;
+}
+
 TEST(ExperimentSmoke, UnknownExperimentIsRefused) {
   const ProcessResult run = run_process(bin_dir() + "/vigor_experiment no_such_thing 2>&1");
   EXPECT_NE(run.exit_code, 0);
@@ -30,12 +67,13 @@ TEST(ExperimentSmoke, UnknownExperimentIsRefused) {
 }
 
 TEST(ExperimentSmoke, BadParameterSettingsAreRefusedNamingThem) {
-  ProcessResult run = run_process(bin_dir() +
-                                  "/vigor_experiment eye_in_hand_repeatability --set no_such=1 2>&1");
+  ProcessResult run =
+      run_process(bin_dir() + "/vigor_experiment eye_in_hand_repeatability --set no_such=1 2>&1");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("no parameter 'no_such'"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("hand_eye_mm"), std::string::npos) << "lists the known ones";
-  run = run_process(bin_dir() + "/vigor_experiment eye_in_hand_repeatability --set settle_s=nan 2>&1");
+  run = run_process(bin_dir() +
+                    "/vigor_experiment eye_in_hand_repeatability --set settle_s=nan 2>&1");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("not a finite number"), std::string::npos) << run.output;
 }

@@ -7,7 +7,6 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
-
 #include <vigor/geometry/se3.hpp>
 #include <vigor/scene/model.hpp>
 #include <vigor/scene/renderer.hpp>
@@ -47,7 +46,8 @@ class TrackCli : public ::testing::Test {
       truth_.push_back(look_at(eye, {0.0, 0.0, 0.01}, 0.1 * i * std::numbers::pi / 180));
       char name[32];
       std::snprintf(name, sizeof name, "frame_%03d.png", i);
-      ASSERT_TRUE(cv::imwrite((folder_ / "images" / name).string(), renderer.render(truth_.back()).image));
+      ASSERT_TRUE(
+          cv::imwrite((folder_ / "images" / name).string(), renderer.render(truth_.back()).image));
     }
     std::ofstream(folder_ / "images" / "notes.txt") << "not an image\n";
     start_ = offset_pose(truth_.front(), 5.0, 2.0);
@@ -69,8 +69,8 @@ class TrackCli : public ::testing::Test {
     if (model.empty()) model = source_path("deploy/models/ship_part.obj");
     if (camera.empty()) camera = source_path("deploy/config/eye_camera.yaml");
     if (images.empty()) images = (folder_ / "images").string();
-    return bin_dir() + "/vigor_track --model " + model + " --camera " + camera +
-           " --init-pose " + pose + " --images " + images + " " + extra;
+    return bin_dir() + "/vigor_track --model " + model + " --camera " + camera + " --init-pose " +
+           pose + " --images " + images + " " + extra;
   }
   std::vector<std::vector<std::string>> read_csv(const fs::path& file) const {
     std::ifstream in(file);
@@ -86,10 +86,9 @@ class TrackCli : public ::testing::Test {
 
 TEST_F(TrackCli, FollowsTheRenderedSequence) {
   const fs::path csv = folder_ / "poses.csv";
-  const ProcessResult run =
-      run_process(command(pose_arguments(), "--out " + csv.string() + " --overlay " +
-                                                (folder_ / "overlay").string() +
-                                                " --progress-every 5 2>&1"));
+  const ProcessResult run = run_process(
+      command(pose_arguments(), "--out " + csv.string() + " --overlay " +
+                                    (folder_ / "overlay").string() + " --progress-every 5 2>&1"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("20/20 frames"), std::string::npos) << run.output;
   const auto rows = read_csv(csv);
@@ -108,8 +107,9 @@ TEST_F(TrackCli, FollowsTheRenderedSequence) {
     const Eigen::Vector3d t(std::stod(row[5]), std::stod(row[6]), std::stod(row[7]));
     const double mm = 1e3 * (t - truth_[i].translation()).norm();
     const Eigen::Vector3d w(std::stod(row[2]), std::stod(row[3]), std::stod(row[4]));
-    const double deg = geometry::so3_log(geometry::so3_exp(w) * truth_[i].linear().transpose())
-                           .norm() * 180 / std::numbers::pi;
+    const double deg =
+        geometry::so3_log(geometry::so3_exp(w) * truth_[i].linear().transpose()).norm() * 180 /
+        std::numbers::pi;
     worst_mm = std::max(worst_mm, mm);
     EXPECT_LT(mm, 0.5) << row[0];
     EXPECT_LT(deg, 0.1) << row[0];
@@ -160,8 +160,7 @@ TEST_F(TrackCli, BadInputExitsTwoNamingTheCulprit) {
   // A malformed model: refused with its file and line.
   const fs::path bad_model = folder_ / "bad.obj";
   std::ofstream(bad_model) << "v 0 0 0\nv 1 0 0\nf 1 2 7\n";
-  const ProcessResult run =
-      run_process(command(pose_arguments(), "2>&1", bad_model.string()));
+  const ProcessResult run = run_process(command(pose_arguments(), "2>&1", bad_model.string()));
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("bad.obj"), std::string::npos) << run.output;
   const ProcessResult help = run_process(bin_dir() + "/vigor_track --help");

@@ -123,7 +123,8 @@ inline Json expected(const vigor::msg::TrackedPose& m) {
 inline Json expected(const vigor::msg::ImagePoints& m) {
   Json points = Json::array();
   for (const auto& p : m.points()) {
-    points.push_back(Json{{"id", p.id()}, {"u", p.u()}, {"v", p.v()}, {"valid", p.valid()}});
+    points.push_back(Json{
+        {"id", p.id()}, {"u", p.u()}, {"v", p.v()}, {"valid", p.valid()}, {"sigma", p.sigma()}});
   }
   return Json{{"header", expected(m.header())},
               {"camera_id", m.camera_id()},

@@ -3,6 +3,6 @@
 # degenerate input refused.
 vigor_add_gtest(vigor_test_projective
   SOURCES test_space_homography.cpp test_goal_computation.cpp test_goal_life.cpp
-  DEPS vigor_projective vigor_goal_transfer vigor_kinematics vigor_stereo
+  DEPS vigor_projective vigor_goal_transfer vigor_kinematics vigor_stereo vigor_test_support
   LABELS unit)
 target_compile_definitions(vigor_test_projective PRIVATE VIGOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

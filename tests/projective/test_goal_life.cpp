@@ -12,26 +12,15 @@
 #include "vigor/goal_transfer/workpiece_monitor.hpp"
 #include "vigor/kinematics/rx90.hpp"
 #include "vigor/stereo/rig_calibration.hpp"
+#include "vigor/test/files.hpp"
 
 namespace vigor::goal_transfer {
 namespace {
 
+using test::error_of;
+using test::write_temp_file;
+
 const std::array<std::string, 2> kCameras = {"left", "right"};
-
-std::string temp_file(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(ReferenceFile, RoundTripsAndNamesTheFileAndKeyOfAMistake) {
   Reference r;
@@ -52,18 +41,18 @@ TEST(ReferenceFile, RoundTripsAndNamesTheFileAndKeyOfAMistake) {
   EXPECT_EQ(back.taken_at_ns, 42);
 
   const std::string odd =
-      temp_file("vigor_ref_odd.yaml",
-                "cameras:\n  left:\n    targets: {ids: [1, 2], pixels: [1, 2, 3]}\n"
-                "    effector: {ids: [1], pixels: [1, 2]}\n  right:\n    targets: {ids: [1], "
-                "pixels: [1, 2]}\n"
-                "    effector: {ids: [1], pixels: [1, 2]}\n");
+      write_temp_file("vigor_ref_odd.yaml",
+                      "cameras:\n  left:\n    targets: {ids: [1, 2], pixels: [1, 2, 3]}\n"
+                      "    effector: {ids: [1], pixels: [1, 2]}\n  right:\n    targets: {ids: [1], "
+                      "pixels: [1, 2]}\n"
+                      "    effector: {ids: [1], pixels: [1, 2]}\n");
   const std::string why = error_of([&] { load_reference(odd, kCameras); });
   EXPECT_NE(why.find(odd), std::string::npos) << why;
   EXPECT_NE(why.find("cameras.left.targets"), std::string::npos) << why;
   const std::string no_right =
-      temp_file("vigor_ref_noright.yaml",
-                "cameras:\n  left:\n    targets: {ids: [1], pixels: [1, 2]}\n"
-                "    effector: {ids: [1], pixels: [1, 2]}\n");
+      write_temp_file("vigor_ref_noright.yaml",
+                      "cameras:\n  left:\n    targets: {ids: [1], pixels: [1, 2]}\n"
+                      "    effector: {ids: [1], pixels: [1, 2]}\n");
   EXPECT_NE(error_of([&] { load_reference(no_right, kCameras); }).find("cameras.right"),
             std::string::npos);
 }

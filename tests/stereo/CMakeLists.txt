@@ -7,7 +7,7 @@ vigor_add_gtest(vigor_test_stereo
           test_rig_calibration.cpp test_ibvs_law.cpp test_coded_targets.cpp
           test_target_detection.cpp
   DEPS vigor_stereo vigor_sim_camera vigor_marker_tracker vigor_ibvs_servo vigor_kinematics
-       vigor_runtime_parameters
+       vigor_runtime_parameters vigor_test_support
   LABELS unit)
 target_compile_definitions(vigor_test_stereo PRIVATE
   VIGOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,9 +12,13 @@
 #include "stereo_fixture.hpp"
 #include "vigor/stereo/coded_target.hpp"
 #include "vigor/stereo/target_layout.hpp"
+#include "vigor/test/files.hpp"
 
 namespace vigor::stereo {
 namespace {
+
+using test::error_of;
+using test::write_temp_file;
 
 TEST(TargetCodes, AreTheAperiodicCodesWithTwoToSixBrightSectors) {
   const auto& codes = valid_codes();
@@ -63,21 +67,6 @@ TEST(TargetCodes, IdsAreStable) {
   EXPECT_THROW(code_of(-1), std::out_of_range);
 }
 
-std::string write_file(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TargetLayout committed_layout() {
   return load_target_layout(testing::source_path("deploy/models/workpiece_targets.yaml"));
 }
@@ -108,7 +97,7 @@ const char* kGood =
     "  - {id: 5, centre: [0.1, 0, 0], normal: [0, 0, 2]}\n";
 
 TEST(TargetLayoutFile, ReadsWhatItSays) {
-  const std::string path = write_file("vigor_targets_good.yaml", kGood);
+  const std::string path = write_temp_file("vigor_targets_good.yaml", kGood);
   const TargetLayout layout = load_target_layout(path);
   ASSERT_EQ(layout.size(), 2u);
   ASSERT_NE(layout.find(5), nullptr);
@@ -172,7 +161,8 @@ TEST(TargetLayoutFile, BadFilesNameTheFileTheLineAndTheKey) {
       {"not_yaml", "radius: [0.008\n", {".yaml:"}},
   };
   for (const auto& c : cases) {
-    const std::string path = write_file(std::string("vigor_targets_") + c.name + ".yaml", c.text);
+    const std::string path =
+        write_temp_file(std::string("vigor_targets_") + c.name + ".yaml", c.text);
     const std::string e = error_of([&] { load_target_layout(path); });
     EXPECT_NE(e.find(path), std::string::npos) << c.name << ": " << e;
     for (const auto& s : c.expected) EXPECT_NE(e.find(s), std::string::npos) << c.name << ": " << e;

@@ -11,24 +11,13 @@
 #include "vigor/ibvs_servo/image_goal.hpp"
 #include "vigor/stereo/patch_layout.hpp"
 #include "vigor/stereo/rig_calibration.hpp"
+#include "vigor/test/files.hpp"
 
 namespace vigor::stereo {
 namespace {
 
-std::string write_file(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
+using test::write_temp_file;
 
 TEST(PatchLayoutFile, TheCommittedLayoutIsUsable) {
   const PatchLayout layout = testing::default_layout();
@@ -39,7 +28,7 @@ TEST(PatchLayoutFile, TheCommittedLayoutIsUsable) {
 
 TEST(PatchLayoutFile, SymmetricLayoutIsRefused) {
   // A square: the patches could not be told apart.
-  const std::string path = write_file(
+  const std::string path = write_temp_file(
       "vigor_square_patches.yaml",
       "patches:\n  positions: [0,0,0, 0.1,0,0, 0.1,0.1,0, 0,0.1,0]\n  radius: 0.008\n"
       "  normal: [0,0,-1]\n");
@@ -49,22 +38,22 @@ TEST(PatchLayoutFile, SymmetricLayoutIsRefused) {
 }
 
 TEST(PatchLayoutFile, BadFilesNameTheKey) {
-  const std::string three = write_file(
-      "vigor_three_patches.yaml",
-      "patches:\n  positions: [0,0,0, 0.1,0,0, 0.03,0.12,0]\n  radius: 0.008\n"
-      "  normal: [0,0,-1]\n");
+  const std::string three =
+      write_temp_file("vigor_three_patches.yaml",
+                      "patches:\n  positions: [0,0,0, 0.1,0,0, 0.03,0.12,0]\n  radius: 0.008\n"
+                      "  normal: [0,0,-1]\n");
   EXPECT_NE(error_of([&] { load_patch_layout(three); }).find("at least 4"), std::string::npos);
-  const std::string ragged = write_file(
-      "vigor_ragged_patches.yaml",
-      "patches:\n  positions: [0,0,0, 0.1,0,0, 0.03,0.12,0, 0.2]\n  radius: 0.008\n"
-      "  normal: [0,0,-1]\n");
+  const std::string ragged =
+      write_temp_file("vigor_ragged_patches.yaml",
+                      "patches:\n  positions: [0,0,0, 0.1,0,0, 0.03,0.12,0, 0.2]\n  radius: 0.008\n"
+                      "  normal: [0,0,-1]\n");
   EXPECT_NE(error_of([&] { load_patch_layout(ragged); }).find("triples"), std::string::npos);
-  const std::string no_radius = write_file(
+  const std::string no_radius = write_temp_file(
       "vigor_noradius_patches.yaml",
       "patches:\n  positions: [0,0,0, 0.1,0,0, 0.03,0.12,0, 0.2,0.3,0.01]\n  normal: [0,0,-1]\n");
   EXPECT_NE(error_of([&] { load_patch_layout(no_radius); }).find("patches.radius: missing"),
             std::string::npos);
-  const std::string typo = write_file(
+  const std::string typo = write_temp_file(
       "vigor_typo_patches.yaml",
       "patches:\n  positions: [0,0,0, 0.1,0,0, 0.03,0.12,0, 0.2,0.3,0.01]\n  radius: 0.008\n"
       "  normal: [0,0,-1]\n  radious: 2\n");
@@ -115,16 +104,17 @@ TEST(RigCalibrationFile, RoundTrips) {
 }
 
 TEST(RigCalibrationFile, MissingOrBadValuesNameTheKey) {
-  const std::string missing = write_file("vigor_rig_missing.yaml",
-                                         "cameras:\n  left:\n    image_size: [1024, 768]\n"
-                                         "    intrinsics: [1800, 1800, 511.5, 383.5]\n");
+  const std::string missing = write_temp_file("vigor_rig_missing.yaml",
+                                              "cameras:\n  left:\n    image_size: [1024, 768]\n"
+                                              "    intrinsics: [1800, 1800, 511.5, 383.5]\n");
   const std::string e = error_of([&] { load_rig_calibration(missing); });
   EXPECT_NE(e.find("cameras.left.base_from_camera.translation: missing"), std::string::npos) << e;
-  const std::string negative = write_file(
-      "vigor_rig_negative.yaml",
-      "cameras:\n  left:\n    image_size: [1024, 768]\n    intrinsics: [-1800, 1800, 511.5, 383.5]\n"
-      "    base_from_camera: {translation: [0, 0, 0], rotation: [0, 0, 0]}\n"
-      "    residual_rms_px: 0.1\n    points: 100\n");
+  const std::string negative =
+      write_temp_file("vigor_rig_negative.yaml",
+                      "cameras:\n  left:\n    image_size: [1024, 768]\n    intrinsics: [-1800, "
+                      "1800, 511.5, 383.5]\n"
+                      "    base_from_camera: {translation: [0, 0, 0], rotation: [0, 0, 0]}\n"
+                      "    residual_rms_px: 0.1\n    points: 100\n");
   const std::string e2 = error_of([&] { load_rig_calibration(negative); });
   EXPECT_NE(e2.find("cameras.left.intrinsics"), std::string::npos) << e2;
   EXPECT_NE(error_of([&] { load_rig_calibration("/nonexistent/rig.yaml"); }).find("cannot read"),
@@ -143,12 +133,12 @@ TEST(ImageGoalFile, RoundTripsAndRefusesBadIds) {
   EXPECT_EQ(back.calibration_hash, "abc");
   EXPECT_EQ(back.cameras.at("right").at(4), Eigen::Vector2d(5, 6));
   EXPECT_EQ(back.cameras.at("left").at(1), Eigen::Vector2d(100.25, 200.5));
-  const std::string bad = write_file("vigor_goal_bad.yaml",
-                                     "cameras:\n  left: {ids: [1, 0.5], pixels: [1, 2, 3, 4]}\n");
+  const std::string bad = write_temp_file(
+      "vigor_goal_bad.yaml", "cameras:\n  left: {ids: [1, 0.5], pixels: [1, 2, 3, 4]}\n");
   EXPECT_NE(error_of([&] { ibvs_servo::load_image_goal(bad); }).find("is not an id (1..64)"),
             std::string::npos);
-  const std::string odd = write_file("vigor_goal_odd.yaml",
-                                     "cameras:\n  left: {ids: [1, 2], pixels: [1, 2, 3]}\n");
+  const std::string odd = write_temp_file("vigor_goal_odd.yaml",
+                                          "cameras:\n  left: {ids: [1, 2], pixels: [1, 2, 3]}\n");
   EXPECT_NE(error_of([&] { ibvs_servo::load_image_goal(odd); }).find("cameras.left"),
             std::string::npos);
 }
