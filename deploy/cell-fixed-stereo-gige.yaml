@@ -5,8 +5,8 @@
 #   vigor launch deploy/cell-fixed-stereo-gige.yaml          (then drive it with `vigor op`)
 #   VIGOR_GOAL_SOURCE=taught VIGOR_ARM_INTERLOCKS=none \
 #     vigor launch deploy/cell-fixed-stereo-gige.yaml deploy/demo-fixed-stereo-registered.yaml
-# (The goal transfer runs here too, but the transfer demo moves the workpiece through stereo_sim,
-# which this cell does not have: gige_sim's world stays as its file says.)
+#   vigor launch deploy/cell-fixed-stereo-gige.yaml deploy/demo-fixed-stereo-gige.yaml
+# (the goal through the homography: both gige_sim take OP_SIM_DISPLACE, the workpiece moves in both)
 # Needs VIGOR_RUN_DIR (the taught image goal, and the cameras' camera_info that gige_sim writes).
 # Needs 127.0.0.2 and 127.0.0.3 on lo, which Linux does not give by default, and their GVCP port
 # 3956 free (docs/fixed-stereo.md, "Through GigE Vision": add them, or run in a namespace).

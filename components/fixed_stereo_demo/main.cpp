@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info", name, goal_mode = "transfer";
   double part_shift_mm = 30, part_turn_deg = 6, repoint_deg = 3;
   unsigned seed = 1;
+  std::vector<std::string> world = {"stereo_sim"};
   app.add_option("--offset-deg", offset_deg, "Joint offsets of the start from the taught pose, deg")
       ->expected(6)
       ->capture_default_str();
@@ -82,6 +83,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-30.0, 30.0))
       ->capture_default_str();
   app.add_option("--seed", seed, "transfer: the workpiece's random motion")->capture_default_str();
+  app.add_option("--world", world,
+                 "transfer: the simulators that hold the rig's world and move it (OP_SIM_DISPLACE)")
+      ->delimiter(',')
+      ->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id");
   app.add_option("--log-level", log_level, "Log level")->capture_default_str();
   app.add_option("--name", name, "Instance name (ignored; for vigor launch)");
@@ -194,13 +199,19 @@ int main(int argc, char** argv) {
       auto displace = [&](const Eigen::Isometry3d& D, const std::string& what) {
         const Eigen::Vector3d rv =
             Eigen::AngleAxisd(D.linear()).angle() * Eigen::AngleAxisd(D.linear()).axis();
-        const double before = cell.stat("stereo_sim.displacements");
+        // Every simulator of the rig's world (stereo_sim, or each gige_sim) moves it.
+        std::vector<double> before;
+        for (const auto& w : world) before.push_back(cell.stat(w + ".displacements"));
         cell.send(
-            msg::OP_SIM_DISPLACE, "stereo_sim",
+            msg::OP_SIM_DISPLACE, world.size() == 1 ? world.front() : std::string(),
             {D.translation().x(), D.translation().y(), D.translation().z(), rv.x(), rv.y(), rv.z()},
             what);
-        return wait_until("stereo_sim moved the " + what, 10,
-                          [&] { return cell.stat("stereo_sim.displacements") > before; });
+        return wait_until("the simulators moved the " + what, 10, [&] {
+          for (std::size_t i = 0; i < world.size(); ++i) {
+            if (!(cell.stat(world[i] + ".displacements") > before[i])) return false;
+          }
+          return true;
+        });
       };
       if (!displace(part, "part") || (repoint_deg != 0 && !displace(rig, "rig"))) return 1;
       if (runtime::StopSignal::wait_for(std::chrono::milliseconds(500))) return 1;

@@ -147,9 +147,25 @@ CellFrameSource::CellFrameSource(const CellSourceConfig& config, const DdsOption
         for (const auto& n : m.name()) names.push_back(n.to_string());
         joints_.put(names, m.position());
       });
+  if (rig_) {
+    // As stereo_sim: the world moved by command, the same for every camera of the rig.
+    world_.emplace(rig_->camera_names());
+    command_sub_ = std::make_unique<runtime::Subscriber<msg::OperatorCommand>>(
+        participant_, "operator/command", runtime::QosKind::kEvent,
+        [this, name = dds.name](const msg::OperatorCommand& m, const runtime::SampleMeta&) {
+          if (m.action() != msg::OP_SIM_DISPLACE) return;
+          const std::string target = m.target().to_string();
+          if (!target.empty() && target != name) return;
+          const std::string why = world_->post(m.text().to_string(), m.values());
+          if (!why.empty()) spdlog::warn("gige_sim: OP_SIM_DISPLACE refused: {}", why);
+        });
+  }
 }
 
-CellFrameSource::~CellFrameSource() { joint_sub_.reset(); }
+CellFrameSource::~CellFrameSource() {
+  command_sub_.reset();
+  joint_sub_.reset();
+}
 
 std::string CellFrameSource::describe() const {
   return eye_ ? "the eye-in-hand view" : "rig camera " + rig_->camera(rig_index_).name;
@@ -166,7 +182,9 @@ cv::Mat CellFrameSource::render(const sim_camera::CellJoints& joints) {
     return eye_->render(joints.q,
                         joints.turntable_angle.value_or(config_.eye.cell.turntable_angle));
   }
-  // The rig stands still and the part with it (a turntable stays at its angle, as in stereo_sim).
+  // The rig and the part stand still unless moved by command (a turntable stays at its angle,
+  // as in stereo_sim).
+  world_->apply(*rig_);
   return rig_->render(rig_index_, joints.q);
 }
 
@@ -196,6 +214,7 @@ void CellFrameSource::report(std::uint64_t frames_served, std::uint64_t exposure
   last_report_ = now;
   {
     std::lock_guard lock(mutex_);
+    if (world_) health_.set_stat("displacements", static_cast<double>(world_->applied()));
     health_.set_stat("render_ms",
                      rendered_ > 0 ? render_ms_sum_ / static_cast<double>(rendered_) : 0);
     render_ms_sum_ = 0;

@@ -22,6 +22,7 @@
 #include "vigor/sim_camera/eye_in_hand_view.hpp"
 #include "vigor/sim_camera/joint_inbox.hpp"
 #include "vigor/sim_camera/rig_view.hpp"
+#include "vigor/sim_camera/world_displacements.hpp"
 
 namespace vigor::gige_sim {
 
@@ -93,7 +94,10 @@ class CellFrameSource {
   std::uint64_t frames_at_report_ = 0;
   Clock::time_point last_report_ = Clock::now();
 
+  std::optional<sim_camera::WorldDisplacements> world_;  // source=rig: OP_SIM_DISPLACE
+
   std::unique_ptr<runtime::Subscriber<msg::JointState>> joint_sub_;  // last: calls into the above
+  std::unique_ptr<runtime::Subscriber<msg::OperatorCommand>> command_sub_;
 };
 
 }  // namespace vigor::gige_sim

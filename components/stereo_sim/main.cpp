@@ -23,6 +23,7 @@
 #include "vigor/sim_camera/eye_in_hand_view.hpp"
 #include "vigor/sim_camera/joint_inbox.hpp"
 #include "vigor/sim_camera/rig_view.hpp"
+#include "vigor/sim_camera/world_displacements.hpp"
 
 namespace vigor::sim_camera {
 namespace {
@@ -72,6 +73,7 @@ class StereoSim {
       : ctx_(ctx),
         config_(config),
         view_(RigView::from_config(config.view)),
+        world_(view_.camera_names()),
         period_(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz))),
         latency_(std::chrono::nanoseconds(static_cast<int64_t>(config.latency_ms * 1e6))),
         joints_(config.joint_state_topic),
@@ -120,62 +122,13 @@ class StereoSim {
   StereoSim& operator=(const StereoSim&) = delete;
 
  private:
-  // The simulated world changes (OP_SIM_DISPLACE): applied by the render thread at its next
-  // exposure, which alone touches the view.
+  // The simulated world changes (OP_SIM_DISPLACE), applied at the next exposure.
   void on_command(const msg::OperatorCommand& m) {
     if (m.action() != msg::OP_SIM_DISPLACE) return;
     const std::string target = m.target().to_string();
     if (!target.empty() && target != ctx_.name()) return;
-    const std::string what = m.text().to_string();
-    const auto& v = m.values();
-    std::string why;
-    if (what != "part" && what != "rig" && what != "left" && what != "right") {
-      why = "text must be part, rig, left or right, got '" + what + "'";
-    } else if (v.size() != 6) {
-      why = "values must be tx ty tz rx ry rz";
-    } else {
-      for (double x : v) {
-        if (!std::isfinite(x)) why = "values must be finite";
-      }
-      if (why.empty() && (Eigen::Vector3d(v[0], v[1], v[2]).norm() > 2 ||
-                          Eigen::Vector3d(v[3], v[4], v[5]).norm() > M_PI)) {
-        why = "a displacement of more than 2 m or pi rad";
-      }
-    }
-    if (!why.empty()) {
-      spdlog::warn("stereo_sim: OP_SIM_DISPLACE refused: {}", why);
-      return;
-    }
-    Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-    D.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-    const Eigen::Vector3d rv(v[3], v[4], v[5]);
-    if (rv.norm() > 0)
-      D.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
-    std::lock_guard lock(displace_mutex_);
-    pending_.emplace_back(what, D);
-  }
-
-  void apply_displacements() {
-    std::vector<std::pair<std::string, Eigen::Isometry3d>> todo;
-    {
-      std::lock_guard lock(displace_mutex_);
-      todo.swap(pending_);
-    }
-    for (const auto& [what, D] : todo) {
-      if (what == "part") {
-        view_.set_base_from_part(D * view_.base_from_part());
-      } else {
-        for (std::size_t i = 0; i < view_.camera_count(); ++i) {
-          if (what == "rig" || view_.camera(i).name == what) {
-            view_.set_base_from_camera(i, D * view_.camera(i).base_from_camera);
-          }
-        }
-      }
-      spdlog::info("stereo_sim: the {} moved by {:.1f} mm and {:.2f} deg (OP_SIM_DISPLACE)", what,
-                   D.translation().norm() * 1e3,
-                   Eigen::AngleAxisd(D.linear()).angle() * 180 / M_PI);
-      ++displacements_;
-    }
+    const std::string why = world_.post(m.text().to_string(), m.values());
+    if (!why.empty()) spdlog::warn("stereo_sim: OP_SIM_DISPLACE refused: {}", why);
   }
 
   void on_joint_state(const msg::JointState& m) {
@@ -198,7 +151,7 @@ class StereoSim {
   }
 
   void expose() {
-    apply_displacements();
+    world_.apply(view_);
     const std::optional<CellJoints> joints = joints_.latest();
     if (!joints) return;
     const kinematics::JointVector* q = &joints->q;
@@ -240,7 +193,7 @@ class StereoSim {
     h.set_stat("render_ms", render_ms);  // both cameras
     h.set_stat("latency_ms", config_.latency_ms);
     h.set_stat("patches_hidden", static_cast<double>(hidden));
-    h.set_stat("displacements", static_cast<double>(displacements_.load()));
+    h.set_stat("displacements", static_cast<double>(world_.applied()));
     h.set_stat("frames", static_cast<double>(cameras_.front()->counters().frames));
     for (auto& c : cameras_) c->report(h);
     const JointInbox::Status joints = joints_.status();
@@ -259,9 +212,7 @@ class StereoSim {
   runtime::Context& ctx_;
   const StereoSimConfig& config_;
   RigView view_;  // the render thread's alone after construction
-  std::mutex displace_mutex_;
-  std::vector<std::pair<std::string, Eigen::Isometry3d>> pending_;  // displace_mutex_
-  std::atomic<std::uint64_t> displacements_{0};
+  WorldDisplacements world_;
   const Clock::duration period_, latency_;
   std::vector<std::unique_ptr<camera_publisher::CameraPublisher>> cameras_;
   std::optional<Clock::time_point> first_exposure_;  // render thread only

@@ -33,3 +33,11 @@ vigor_add_gtest(test_fixed_stereo_gige_cell SOURCES test_fixed_stereo_gige_cell.
   LABELS integration TIMEOUT 400 RUN_SERIAL)
 add_dependencies(test_fixed_stereo_gige_cell vigor robot_sim robot_gateway gige_sim camera_gige
   marker_tracker ibvs_servo fixed_stereo_demo vigor_record)
+
+# The goal through the homography on the GigE Vision cell (demo-fixed-stereo-gige.yaml), in its
+# own network namespace (root, else skipped).
+vigor_add_gtest(test_fixed_stereo_gige_transfer SOURCES test_fixed_stereo_gige_transfer.cpp
+  DEPS vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
+  LABELS integration TIMEOUT 400 RUN_SERIAL)
+add_dependencies(test_fixed_stereo_gige_transfer vigor robot_sim robot_gateway gige_sim
+  camera_gige marker_tracker ibvs_servo goal_transfer fixed_stereo_demo vigor_record)

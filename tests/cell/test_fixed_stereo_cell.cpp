@@ -76,7 +76,7 @@ TEST(FixedStereoCell, ReachesTheTaughtPoseOnAMovedWorkpieceThroughTheHomography)
   EXPECT_LT(j["cartesian_error_mm"].get<double>(), 1.0) << run.result;
   EXPECT_LT(j["joint_error_max_deg"].get<double>(), 0.1) << run.result;
   EXPECT_TRUE(run.status->success()) << run.status->describe() << "\n" << run.all;
-  EXPECT_NE(run.all.find("stereo_sim: the part moved"), std::string::npos) << run.all;
+  EXPECT_NE(run.all.find("the part moved by"), std::string::npos) << run.all;  // stereo_sim
   EXPECT_NE(run.all.find("'goal_transfer' stopped cleanly"), std::string::npos);
 
   // vigor plot on this real recording: Fig. 7 from the joints (no tracked pose in this cell),

@@ -2,7 +2,7 @@
 # stereo rig's (no DDS inside).
 vigor_add_library(vigor_sim_camera
   SOURCES src/render_config.cpp src/cell_view_config.cpp src/eye_in_hand_view.cpp src/rig_view.cpp
-          src/exposure_clock.cpp src/joint_inbox.cpp
+          src/exposure_clock.cpp src/joint_inbox.cpp src/world_displacements.cpp
   PUBLIC_DEPS vigor_scene vigor_kinematics vigor_cell vigor_stereo vigor_geometry vigor_runtime_parameters
               Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads
   DEPS spdlog::spdlog)

@@ -53,6 +53,11 @@ class RigView {
 
   std::size_t camera_count() const { return cameras_.size(); }
   const cell::RigCamera& camera(std::size_t i) const { return cameras_[i]; }
+  std::vector<std::string> camera_names() const {
+    std::vector<std::string> names;
+    for (const auto& c : cameras_) names.push_back(c.name);
+    return names;
+  }
   const stereo::PatchLayout& patches() const { return patches_; }
   const stereo::TargetLayout& targets() const { return targets_; }
 
