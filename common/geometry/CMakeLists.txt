@@ -5,6 +5,9 @@ vigor_add_library(vigor_geometry
     src/pose_mean.cpp
     src/distortion.cpp
     src/camera_model.cpp
+    src/camera_file.cpp
+    src/camera_file_checks.cpp
+    src/camera_file_opencv.cpp
     src/camera_info_yaml.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  DEPS yaml-cpp)
+  DEPS yaml-cpp opencv_core spdlog::spdlog)

@@ -1,11 +1,15 @@
-// ROS camera_info YAML: round trip, and errors that name the key and the line.
+// ROS camera_info YAML: round trip, the monocular defaults, and errors that name the key and the
+// line.
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <filesystem>
-#include <fstream>
+#include <memory>
 #include <string>
 
 #include "vigor/geometry/camera_model.hpp"
+#include "vigor/test/files.hpp"
 
 namespace vigor::geometry {
 namespace {
@@ -17,9 +21,8 @@ std::string temp_path(const std::string& name) {
 }
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = temp_path(name);
-  std::ofstream(path) << text;
-  return path;
+  return test::write_temp_file("vigor_test_geometry_" + std::to_string(::getpid()) + "_" + name,
+                               text);
 }
 
 // A file as written by ROS camera_calibration.
@@ -46,12 +49,29 @@ projection_matrix:
 )";
 
 std::string error_of(const std::string& path) {
-  try {
-    load_camera_info_yaml(path);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_of([&] { load_camera_info_yaml(path); });
+}
+
+// `text` without the top-level entry `key` and its indented lines.
+std::string without(std::string text, const std::string& key) {
+  const auto start = text.find(key + ":");
+  auto end = text.find('\n', start) + 1;
+  while (end < text.size() && text[end] == ' ') end = text.find('\n', end) + 1;
+  return text.erase(start, end - start);
+}
+
+// What the default logger says at debug level while `f` runs.
+std::string debug_log_of(const std::function<void()>& f) {
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(16);
+  const auto previous = spdlog::default_logger();
+  auto logger = std::make_shared<spdlog::logger>("test", sink);
+  logger->set_level(spdlog::level::debug);
+  spdlog::set_default_logger(logger);
+  f();
+  spdlog::set_default_logger(previous);
+  std::string text;
+  for (const std::string& line : sink->last_formatted()) text += line;
+  return text;
 }
 
 TEST(CameraInfoYaml, LoadsRosFile) {
@@ -67,6 +87,68 @@ TEST(CameraInfoYaml, LoadsRosFile) {
   ASSERT_EQ(k.distortion.size(), 5u);
   EXPECT_DOUBLE_EQ(k.distortion[0], -0.21);
   EXPECT_DOUBLE_EQ(k.distortion[3], -0.0005);
+}
+
+TEST(CameraInfoYaml, MonocularFileNeedsNoRectificationNorProjection) {
+  const std::string mono = without(without(kRosFile, "rectification_matrix"), "projection_matrix");
+  ASSERT_EQ(mono.find("rectification_matrix"), std::string::npos) << mono;
+  ASSERT_EQ(mono.find("projection_matrix"), std::string::npos) << mono;
+  CameraIntrinsics k;
+  const std::string log =
+      debug_log_of([&] { k = load_camera_info_yaml(write("mono.yaml", mono)); });
+  const CameraIntrinsics full = load_camera_info_yaml(write("full.yaml", kRosFile));
+  EXPECT_EQ(k.width, full.width);
+  EXPECT_EQ(k.height, full.height);
+  EXPECT_EQ(k.K(), full.K());
+  EXPECT_EQ(k.distortion_model, full.distortion_model);
+  EXPECT_EQ(k.distortion, full.distortion);
+  EXPECT_NE(log.find("mono.yaml: monocular defaults taken: rectification_matrix = I, "
+                     "projection_matrix = [K | 0]"),
+            std::string::npos)
+      << log;
+
+  const std::string no_projection = without(kRosFile, "projection_matrix");
+  const std::string one =
+      debug_log_of([&] { load_camera_info_yaml(write("no_p.yaml", no_projection)); });
+  EXPECT_NE(one.find("defaults taken: projection_matrix = [K | 0]"), std::string::npos) << one;
+  EXPECT_EQ(one.find("rectification_matrix"), std::string::npos) << one;
+  EXPECT_EQ(
+      debug_log_of([&] { load_camera_info_yaml(write("full.yaml", kRosFile)); }).find("defaults"),
+      std::string::npos);
+}
+
+TEST(CameraInfoYaml, PresentRectificationAndProjectionAreStillChecked) {
+  const auto with = [](const std::string& from, const std::string& to) {
+    std::string text = kRosFile;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  std::string message = error_of(write("rect_rows.yaml", with("rectification_matrix:\n  rows: 3",
+                                                              "rectification_matrix:\n  rows: 2")));
+  EXPECT_NE(message.find("rect_rows.yaml:14: rectification_matrix.rows: expected 3, got 2"),
+            std::string::npos)
+      << message;
+
+  message = error_of(
+      write("proj_cols.yaml", with("rows: 3\n  cols: 4\n  data: [1210.5, 0, 641.2, 0, 0, 1208.75, "
+                                   "509.9, 0, 0, 0, 1, 0]",
+                                   "rows: 3\n  cols: 3\n  data: [1210.5, 0, 641.2, 0, 1208.75, "
+                                   "509.9, 0, 0, 1]")));
+  EXPECT_NE(message.find("proj_cols.yaml:19: projection_matrix.cols: expected 4, got 3"),
+            std::string::npos)
+      << message;
+
+  message = error_of(
+      write("proj_nan.yaml", with("[1210.5, 0, 641.2, 0, 0,", "[1210.5, 0, 641.2, .nan, 0,")));
+  EXPECT_NE(message.find("proj_nan.yaml:20: projection_matrix.data[3]: expected a finite number"),
+            std::string::npos)
+      << message;
+
+  message = error_of(
+      write("proj_empty.yaml", without(kRosFile, "projection_matrix") + "projection_matrix:\n"));
+  EXPECT_NE(message.find("projection_matrix: expected a map with rows, cols, data, got nothing"),
+            std::string::npos)
+      << message;
 }
 
 TEST(CameraInfoYaml, SaveLoadRoundTripForEveryModel) {
@@ -145,6 +227,14 @@ TEST(CameraInfoYaml, WrongSizeNamesKeyAndLine) {
   text.replace(text.find("plumb_bob"), 9, "brown");
   message = error_of(write("model.yaml", text));
   EXPECT_NE(message.find("model.yaml:8: distortion_model"), std::string::npos) << message;
+
+  text = kRosFile;
+  text.replace(text.find("641.2, 0, 1208.75"), 5, "1941.2");  // cx beyond 1.5 x 1280
+  message = error_of(write("far_cx.yaml", text));
+  EXPECT_NE(message.find("far_cx.yaml:7: camera_matrix.data: principal point (1941.2, 509.9) is "
+                         "far outside the 1280x1024 image"),
+            std::string::npos)
+      << message;
 
   EXPECT_NE(error_of(temp_path("does_not_exist.yaml")).find("cannot open"), std::string::npos);
 }

@@ -1,13 +1,15 @@
 // ROS camera_info YAML (as written by camera_calibration / camera_info_manager).
+#include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "camera_file.hpp"
 #include "vigor/geometry/camera_model.hpp"
 
 namespace vigor::geometry {
@@ -66,12 +68,12 @@ class Reader {
     const int r = positive_int_or_zero(m, "rows", key + ".rows");
     const int c = positive_int_or_zero(m, "cols", key + ".cols");
     if (r != rows) {
-      fail(m["rows"], key + ".rows", "expected " + std::to_string(rows) + ", got " +
-                                         std::to_string(r));
+      fail(m["rows"], key + ".rows",
+           "expected " + std::to_string(rows) + ", got " + std::to_string(r));
     }
     if (cols >= 0 && c != cols) {
-      fail(m["cols"], key + ".cols", "expected " + std::to_string(cols) + ", got " +
-                                         std::to_string(c));
+      fail(m["cols"], key + ".cols",
+           "expected " + std::to_string(cols) + ", got " + std::to_string(c));
     }
     const YAML::Node data = child(m, "data", key + ".data");
     const size_t expected = static_cast<size_t>(r) * static_cast<size_t>(c);
@@ -118,24 +120,23 @@ class Reader {
 DistortionModel parse_model(const Reader& reader, const YAML::Node& n) {
   const std::string key = "distortion_model";
   if (!n.IsScalar()) reader.fail(n, key, "expected a model name, got " + Reader::got(n));
-  const std::string name = n.Scalar();
-  if (name == "plumb_bob") return DistortionModel::kPlumbBob;
-  if (name == "rational_polynomial") return DistortionModel::kRationalPolynomial;
-  if (name == "equidistant" || name == "fisheye") return DistortionModel::kEquidistant;
-  if (name == "none" || name.empty()) return DistortionModel::kNone;
-  reader.fail(n, key,
-              "expected one of plumb_bob, rational_polynomial, equidistant, none, got '" + name +
-                  "'");
+  const std::optional<DistortionModel> model = detail::distortion_model_named(n.Scalar());
+  if (!model) {
+    reader.fail(n, key,
+                std::string("expected one of ") + detail::kDistortionModelNames + ", got '" +
+                    n.Scalar() + "'");
+  }
+  return *model;
 }
 
 }  // namespace
 
-CameraIntrinsics load_camera_info_yaml(const std::string& path) {
+namespace detail {
+
+CameraIntrinsics load_ros_camera_info(const std::string& path, const std::string& text) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(path + ": cannot open camera_info file");
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) +
                              ": YAML syntax error: " + e.msg);
@@ -148,14 +149,9 @@ CameraIntrinsics load_camera_info_yaml(const std::string& path) {
   k.height = reader.positive_int(root, "image_height");
 
   const std::vector<double> K = reader.matrix(root, "camera_matrix", 3, 3);
-  const YAML::Node K_node = root["camera_matrix"]["data"];
-  if (!(K[0] > 0.0 && K[4] > 0.0)) {
-    reader.fail(K_node, "camera_matrix.data", "expected positive fx (entry 0) and fy (entry 4)");
-  }
-  if (K[3] != 0.0 || K[6] != 0.0 || K[7] != 0.0 || K[8] != 1.0) {
-    reader.fail(K_node, "camera_matrix.data",
-                "expected an upper-triangular K with last row (0 0 1)");
-  }
+  const std::string K_problem = camera_matrix_problem(K, k.width, k.height);
+  if (!K_problem.empty())
+    reader.fail(root["camera_matrix"]["data"], "camera_matrix.data", K_problem);
   k.fx = K[0];
   k.skew = K[1];
   k.cx = K[2];
@@ -165,25 +161,33 @@ CameraIntrinsics load_camera_info_yaml(const std::string& path) {
   const YAML::Node model_node = reader.child(root, "distortion_model", "distortion_model");
   k.distortion_model = parse_model(reader, model_node);
   const std::vector<double> d = reader.matrix(root, "distortion_coefficients", 1, -1);
-  const int n = coefficient_count(k.distortion_model);
-  const bool size_ok = k.distortion_model == DistortionModel::kNone
-                           ? d.empty() || std::all_of(d.begin(), d.end(),
-                                                      [](double v) { return v == 0.0; })
-                           : static_cast<int>(d.size()) == n ||
-                                 // ROS drivers often write plumb_bob with 4 or 8 entries
-                                 (k.distortion_model == DistortionModel::kPlumbBob &&
-                                  d.size() == 4);
-  if (!size_ok) {
-    reader.fail(root["distortion_coefficients"]["data"], "distortion_coefficients.data",
-                "expected " + std::to_string(n) + " coefficients for " +
-                    to_string(k.distortion_model) + ", got " + std::to_string(d.size()));
+  const std::string d_problem = distortion_problem(k.distortion_model, d);
+  if (!d_problem.empty()) {
+    reader.fail(root["distortion_coefficients"]["data"], "distortion_coefficients.data", d_problem);
   }
   if (k.distortion_model != DistortionModel::kNone) k.distortion = d;
 
-  reader.matrix(root, "rectification_matrix", 3, 3);
-  reader.matrix(root, "projection_matrix", 3, 4);
+  // Only rectified stereo needs these, and nothing here reads them (a rig's baseline comes from
+  // the rig calibration), so a monocular file may leave them out; a present one is still checked.
+  struct Optional {
+    const char* key;
+    int cols;
+    const char* default_value;
+  };
+  std::string defaults;
+  for (const Optional& m :
+       {Optional{"rectification_matrix", 3, "I"}, Optional{"projection_matrix", 4, "[K | 0]"}}) {
+    if (root[m.key]) {
+      reader.matrix(root, m.key, 3, m.cols);
+    } else {
+      defaults += std::string(defaults.empty() ? "" : ", ") + m.key + " = " + m.default_value;
+    }
+  }
+  if (!defaults.empty()) spdlog::debug("{}: monocular defaults taken: {}", path, defaults);
   return k;
 }
+
+}  // namespace detail
 
 void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& k,
                            const std::string& camera_name) {

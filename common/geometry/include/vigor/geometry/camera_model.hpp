@@ -55,10 +55,19 @@ class CameraModel {
   double coefficients_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
 };
 
-// ROS camera_info YAML (image_width, image_height, camera_name, camera_matrix{rows,cols,data},
-// distortion_model, distortion_coefficients{rows,cols,data}, rectification_matrix,
-// projection_matrix). Throws std::runtime_error "<file>:<line>: <key>: expected ..., got ...".
-// rectification_matrix and projection_matrix are checked for shape only (monocular use).
+// A camera file, its format told by the content (docs/deployment.md, "Camera files"):
+//  - ROS camera_info YAML: image_width, image_height, camera_matrix{rows,cols,data},
+//    distortion_model, distortion_coefficients{rows,cols,data}, and, optional for a monocular
+//    camera, rectification_matrix (absent: I) and projection_matrix (absent: [K | 0]); both are
+//    checked for shape when present. Errors "<file>:<line>: <key>: expected ..., got ...".
+//  - cv::FileStorage YAML ("%YAML:1.0"), XML or JSON as OpenCV's calibration samples and
+//    opencv_interactive-calibration write it: camera_matrix (or cameraMatrix, K),
+//    distortion_coefficients (or distCoeffs, dist_coeffs, D) as opencv-matrix, image_width and
+//    image_height (or cameraResolution [w, h]); the model from distortion_model, fisheye_model or
+//    the coefficient count (5, 8; 12 and 14 with the extra entries zero). Other keys are ignored.
+//    Errors "<file>: <key>: expected ..., got ...".
+// Both refuse a non-finite number, fx or fy <= 0, a K whose last row is not (0 0 1), a principal
+// point more than half an image outside it, a size <= 0, coefficients that do not fit the model.
 CameraIntrinsics load_camera_info_yaml(const std::string& path);
 // Writes the same format (rectification = I, projection = [K | 0]). Throws if it cannot write.
 void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& k,
