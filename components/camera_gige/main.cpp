@@ -1,6 +1,6 @@
 // camera_gige: a GigE Vision camera (vigor_camera_gige, Aravis) on DDS. Every complete frame goes
 // from the Aravis buffer to the CameraPublisher (one copy, into a loaned camera/<id>/frame sample;
-// camera/<id>/image only while someone listens); camera/<id>/info comes from a camera_info YAML.
+// camera/<id>/image only while someone listens); camera/<id>/info comes from a camera file.
 // The capture thread never waits on DDS: without a free loan the frame is dropped and counted.
 #include <spdlog/spdlog.h>
 
@@ -38,7 +38,8 @@ struct CameraGigeConfig {
     p.declare("frame_id", frame_id, "camera",
               "frame id of the images (the camera's optical frame)");
     p.declare("camera_info_file", camera_info_file, "",
-              "camera_info YAML published on camera/<id>/info; empty: no info published");
+              "camera file (ROS camera_info YAML or OpenCV calibration file) published on "
+              "camera/<id>/info; empty: no info published");
     p.declare("open_timeout_s", open_timeout_s, 10.0,
               "at start, keep trying to open the camera this long, then exit 1 naming it (0: one "
               "attempt)",

@@ -26,7 +26,8 @@ struct EdgeTrackerComponentConfig {
 
   void declare(runtime::Parameters& p) {
     p.declare("model_file", model_file, "", "CAD model (Wavefront OBJ, metres)");
-    p.declare("camera_info_file", camera_info_file, "", "camera_info YAML of the camera");
+    p.declare("camera_info_file", camera_info_file, "",
+              "camera file of the camera (ROS camera_info YAML or OpenCV calibration file)");
     p.declare("camera_id", camera_id, "eye", "Camera whose topics are read (camera/<id>/...)");
     p.declare("image_source", image_source, "frame",
               "frame: camera/<id>/frame (zero copy, same host); image: camera/<id>/image (compact)",

@@ -35,7 +35,7 @@ struct PoseServoConfig {
     p.declare("model_file", model_file, "",
               "CAD model the tracker uses (its hash guards the target)");
     p.declare("camera_info_file", camera_info_file, "",
-              "camera_info YAML of the camera (guards the target)");
+              "camera file (ROS camera_info YAML or OpenCV calibration file; guards the target)");
     p.declare("calibration.camera_from_flange", camera_from_flange, {0, 0, 0, 0, 0, 0},
               "Calibrated camera -> end-effector transform tx ty tz rx ry rz (guards the target)", 6);
     p.declare("pose_timeout_ms", pose_timeout_ms, 200.0,

@@ -161,8 +161,11 @@ int main(int argc, char** argv) {
   app.add_option("--model", options.model, "Wavefront OBJ model of the object (metres)")
       ->required();
   app.add_option("--camera", options.camera,
-                 "ROS camera_info YAML (image_width, image_height, camera_matrix, "
-                 "distortion_model, distortion_coefficients)")
+                 "Camera file: a ROS camera_info YAML (image_width, image_height, camera_matrix, "
+                 "distortion_model, distortion_coefficients; rectification_matrix and "
+                 "projection_matrix optional) or OpenCV's calibration output (cv::FileStorage "
+                 "YAML, XML or JSON with camera_matrix, distortion_coefficients, image_width, "
+                 "image_height), told by content")
       ->required();
   app.add_option("--init-pose", options.init_pose,
                  "Initial camera_from_object: a file with a 4x4 matrix (row-major, 16 numbers) or "

@@ -16,7 +16,8 @@ void CellViewConfig::declare(runtime::Parameters& p) {
 
   p.declare("model_file", model_file, VIGOR_DEFAULT_MODEL_FILE, "CAD model of the part (OBJ)");
   p.declare("camera_info_file", camera_info_file, "",
-            "camera_info YAML of the simulated camera; empty: 640 x 480, f = 800 px, centre "
+            "camera file of the simulated camera (ROS camera_info YAML or OpenCV calibration file, "
+            "docs/deployment.md); empty: 640 x 480, f = 800 px, centre "
             "(319.5, 239.5), no distortion");
 
   declare_render(p);
