@@ -36,7 +36,10 @@ processes:
     args: [--set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
            --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
            # commissioning: roughly where the part is, 5 mm and 2 degrees off the truth
-           --set, "initial_pose=[0.00397627, -0.003, 0.36464, 0.0155833, 3.11631, -0.0389583]"]
+           --set, "initial_pose=[0.00397627, -0.003, 0.36464, 0.0155833, 3.11631, -0.0389583]",
+           # each image's search starts where the robot's joints have carried the camera
+           --set, joint_state_topic=robot/joint_state,
+           --set, "calibration.camera_from_flange=[0, 0.08, -0.05, 0, 0, 0]"]
   - name: pose_servo
     command: pose_servo
     restart: on-failure
@@ -44,6 +47,7 @@ processes:
            --set, "model_file=${LAUNCH_DIR}/models/ship_part.obj",
            --set, "camera_info_file=${LAUNCH_DIR}/config/eye_camera.yaml",
            --set, "calibration.camera_from_flange=[0, 0.08, -0.05, 0, 0, 0]",
-           # the image must not move more than the tracker's 12 px search range per frame at
-           # 25 Hz: 0.15 rad/s and 0.05 m/s move the part's image by about 5 px a frame
-           --set, max_angular_rad_s=0.15, --set, max_linear_m_s=0.05]
+           # 0.35 rad/s moves the part's image by ~11 px a frame at 25 Hz, about the tracker's
+           # search range: the tracker predicts it from the joints (edge_tracker above)
+           --set, max_angular_rad_s=0.35, --set, max_linear_m_s=0.1,
+           --set, gain.near=2, --set, gain.far=4]

@@ -13,7 +13,10 @@
 #include "vigor/scene/model.hpp"
 #include "vigor/edge_tracker/bsp_visibility.hpp"
 #include "vigor/edge_tracker/edge_tracker.hpp"
+#include "vigor/edge_tracker/joint_motion.hpp"
 #include "vigor/edge_tracker/tracker_parameters.hpp"
+#include "vigor/geometry/se3.hpp"
+#include "vigor/kinematics/rx90.hpp"
 
 namespace vigor::edge_tracker {
 namespace {
@@ -22,6 +25,8 @@ struct EdgeTrackerComponentConfig {
   std::string model_file, camera_info_file, camera_id, image_source, pose_topic, command_topic,
       init_pose_topic;
   std::vector<double> initial_pose;
+  std::string joint_state_topic;
+  std::vector<double> camera_from_flange;
   EdgeTrackerConfig tracker;
 
   void declare(runtime::Parameters& p) {
@@ -42,6 +47,13 @@ struct EdgeTrackerComponentConfig {
               "TrackedPose input (e.g. a coarse tracker's; camera <- object in this camera's "
               "frame): a TRACKING_OK sample (re)initialises the tracker while it has no pose or "
               "is LOST; empty: none");
+    p.declare("joint_state_topic", joint_state_topic, "",
+              "JointState input of the robot carrying the camera (eye-in-hand, e.g. "
+              "robot/joint_state): each image's search starts where the reported joints have "
+              "carried the camera since the last image; empty: constant-velocity prediction only");
+    p.declare("calibration.camera_from_flange", camera_from_flange, {},
+              "with joint_state_topic: the hand-eye mount tx ty tz rx ry rz (m, rotation vector), "
+              "as the pose servo's");
     declare_tracker_parameters(p, tracker);
   }
 };
@@ -106,6 +118,7 @@ class EdgeTrackerComponent {
     command_sub_ = std::make_unique<runtime::Subscriber<msg::OperatorCommand>>(
         ctx.participant(), config.command_topic, runtime::QosKind::kEvent,
         [this](const msg::OperatorCommand& m, const runtime::SampleMeta&) { on_command(m); });
+    if (!config.joint_state_topic.empty()) subscribe_joints(config);
   }
 
  private:
@@ -116,6 +129,51 @@ class EdgeTrackerComponent {
   static geometry::CameraIntrinsics load_intrinsics(const EdgeTrackerComponentConfig& c) {
     if (c.camera_info_file.empty()) throw runtime::ConfigError("camera_info_file: required");
     return geometry::load_camera_info_yaml(c.camera_info_file);
+  }
+
+  void subscribe_joints(const EdgeTrackerComponentConfig& c) {
+    if (c.camera_from_flange.size() != 6) {
+      throw runtime::ConfigError(
+          "calibration.camera_from_flange: 6 numbers required with joint_state_topic");
+    }
+    const Eigen::Isometry3d mount = pose_from_six(c.camera_from_flange);
+    if (!geometry::is_finite(mount)) {
+      throw runtime::ConfigError("calibration.camera_from_flange: not a finite pose");
+    }
+    joint_motion_.emplace(kinematics::rx90_model(), mount);
+    tracker_.set_motion_source([this](int64_t from, int64_t to) {
+      std::lock_guard lock(joint_mutex_);
+      return joint_motion_->camera_motion(from, to);
+    });
+    joints_sub_ = std::make_unique<runtime::Subscriber<msg::JointState>>(
+        ctx_.participant(), c.joint_state_topic, runtime::QosKind::kState,
+        [this](const msg::JointState& m, const runtime::SampleMeta&) { on_joints(m); });
+    spdlog::info("motion prediction from {} and the hand-eye mount", c.joint_state_topic);
+  }
+
+  // Arm joints 0-5 feed the prediction; a turntable (joint 6) that turns moves the part, which
+  // the arm's motion does not describe: the history is dropped and the tracker falls back to its
+  // constant-velocity prediction until the table stands still again.
+  void on_joints(const msg::JointState& m) {
+    if (m.position().size() < kinematics::kJointCount ||
+        m.velocity().size() < kinematics::kJointCount) {
+      if (!joints_refused_++) spdlog::warn("{}: fewer than 6 joints: ignored", config_.joint_state_topic);
+      return;
+    }
+    kinematics::JointVector q, qdot;
+    for (int i = 0; i < kinematics::kJointCount; ++i) {
+      q(i) = m.position()[i];
+      qdot(i) = m.velocity()[i];
+    }
+    std::lock_guard lock(joint_mutex_);
+    if (m.position().size() > kinematics::kJointCount) {
+      const double table = m.position()[kinematics::kJointCount];
+      if (turntable_ && std::abs(table - *turntable_) > 1e-6) joint_motion_->clear();
+      turntable_ = table;
+    }
+    if (!joint_motion_->observe(m.header().stamp_ns(), q, qdot) && !joints_refused_++) {
+      spdlog::warn("{}: a non-finite or out-of-order joint state: ignored", config_.joint_state_topic);
+    }
   }
 
   void on_command(const msg::OperatorCommand& m) {
@@ -205,6 +263,11 @@ class EdgeTrackerComponent {
     h.set_stat("matched", r.nodes_matched);
     h.set_stat("residual_px", r.residual_px);
     h.set_stat("ms_per_frame", ms);
+    h.set_stat("spacing_px", r.spacing_px);
+    // 0: none, 1: constant velocity, 2: the robot's joints
+    h.set_stat("prediction", static_cast<double>(r.prediction));
+    if (r.status == TrackStatus::kLost) ++lost_frames_;
+    h.set_stat("lost_frames", static_cast<double>(lost_frames_));
     if (r.status == TrackStatus::kLost) {
       if (last_status_ != TrackStatus::kLost) spdlog::warn("LOST: {}", r.reason);
       h.set(msg::HEALTH_WARNING, "lost: " + r.reason);
@@ -223,6 +286,12 @@ class EdgeTrackerComponent {
   EdgeTracker tracker_;
   cv::Mat gray_;
   uint64_t pose_seq_ = 0;
+  uint64_t lost_frames_ = 0;
+  std::mutex joint_mutex_;  // the joints arrive on another thread than the images
+  std::optional<JointMotion> joint_motion_;
+  std::optional<double> turntable_;
+  uint64_t joints_refused_ = 0;
+  std::unique_ptr<runtime::Subscriber<msg::JointState>> joints_sub_;
   TrackStatus last_status_ = TrackStatus::kInitialising;
   runtime::Publisher<msg::TrackedPose> pose_pub_;
   std::unique_ptr<runtime::Subscriber<msg::ImageFrame>> frame_sub_;

@@ -118,6 +118,7 @@ int main(int argc, char** argv) {
 
     spdlog::info("step 4/4: arm: the servo brings the camera back to the target");
     const auto t0 = std::chrono::steady_clock::now();
+    const double lost_before = cell.stat("edge_tracker.lost_frames");
     cell.send(msg::OP_ARM, "robot_gateway");
     if (!wait_until("armed", 5, [&] { return cell.mode() == msg::ROBOT_ARMED; })) return 1;
     int converged_reads = 0;
@@ -133,6 +134,8 @@ int main(int argc, char** argv) {
     });
     converged = converged && !faulted;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Images the tracker could not follow while the servo moved the camera (its health stat).
+    const double lost_frames = cell.stat("edge_tracker.lost_frames") - lost_before;
     bool held = true;
     if (converged && hold_s > 0) {
       spdlog::info("holding the pose armed for {} s", hold_s);
@@ -165,7 +168,8 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     const auto final_error = difference(arm, q_target, *cell.joints());
     std::cout << "{\"experiment\":\"eye_in_hand_demo\",\"converged\":" << (converged ? "true" : "false")
-              << ",\"seconds\":" << seconds << ",\"start_offset_mm\":" << away.translation_mm
+              << ",\"seconds\":" << seconds << ",\"lost_frames\":" << lost_frames
+              << ",\"start_offset_mm\":" << away.translation_mm
               << ",\"start_offset_deg\":" << away.rotation_deg
               << ",\"final_error_mm\":" << final_error.translation_mm
               << ",\"final_error_deg\":" << final_error.rotation_deg;

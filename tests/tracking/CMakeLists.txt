@@ -8,8 +8,10 @@ vigor_add_gtest(vigor_test_tracking
     test_pose_solver.cpp
     test_initialiser.cpp
     test_edge_tracker.cpp
+    test_verification_gate.cpp
+    test_joint_motion.cpp
     test_tracker_parameters.cpp
-  DEPS vigor_edge_tracker vigor_geometry ${OpenCV_LIBS}
+  DEPS vigor_edge_tracker vigor_kinematics vigor_geometry ${OpenCV_LIBS}
   LABELS unit)
 
 # Whole tracking step on images from the scene renderer (the simulated cell's mock-up).

@@ -10,6 +10,39 @@ namespace {
 using geometry::CameraIntrinsics;
 using geometry::CameraModel;
 
+// A small object gets a finer spacing (down to min_spacing_px) so that it still carries
+// min_nodes nodes; a large one a coarser spacing so that it carries at most max_nodes.
+TEST(NodeSampler, SpacingFollowsTheObjectsSizeInTheImage) {
+  const CameraModel camera(CameraIntrinsics{});
+  const ModelSegment segment{3, {-0.05, 0.0, 0.0}, {0.05, 0.0, 0.0}};
+  NodeSamplerConfig config;
+  config.spacing_px = 10;
+  config.min_spacing_px = 3;
+  config.min_nodes = 40;
+  config.max_nodes = 60;
+  const NodeSampler sampler(config);
+  auto nodes_at = [&](double depth, double& spacing) {
+    std::vector<TrackingNode> nodes;
+    const Eigen::Isometry3d E = geometry::from_translation_rotvec({0, 0, depth}, {0, 0, 0});
+    spacing = sampler.sample_into({segment}, E, camera, nodes);
+    return static_cast<int>(nodes.size());
+  };
+  double spacing = 0;
+  // 0.1 m at 0.5 m with f = 800: 160 px, 16 nodes at 10 px: finer, 40 nodes at 4 px.
+  EXPECT_EQ(nodes_at(0.5, spacing), 40);
+  EXPECT_NEAR(spacing, 4.0, 1e-6);
+  // At 2 m: 40 px, 13 nodes at the 3 px floor.
+  EXPECT_EQ(nodes_at(2.0, spacing), 13);
+  EXPECT_DOUBLE_EQ(spacing, 3.0);
+  // At 0.1 m: 800 px (the part beyond the border margin drops out), 60 nodes at most.
+  EXPECT_LE(nodes_at(0.1, spacing), 60);
+  EXPECT_NEAR(spacing, 800.0 / 60, 1e-6);
+  // In between: the preferred spacing.
+  EXPECT_EQ(nodes_at(0.16, spacing), 50);
+  EXPECT_DOUBLE_EQ(spacing, 10.0);
+  EXPECT_THROW(NodeSampler({.spacing_px = 10, .min_spacing_px = 12}), std::invalid_argument);
+}
+
 TEST(NodeSampler, RegularImageSpacingOnAPerspectiveEdge) {
   const CameraModel camera(CameraIntrinsics{});
   // An edge receding in depth: equal 3-D steps would not be equal image steps.
@@ -17,6 +50,7 @@ TEST(NodeSampler, RegularImageSpacingOnAPerspectiveEdge) {
   const Eigen::Isometry3d E = geometry::from_translation_rotvec({0, 0, 0.5}, {0, 0, 0});
   NodeSamplerConfig config;
   config.spacing_px = 10;
+  config.min_nodes = 0;  // the preferred spacing whatever the edge's length
   const auto nodes = NodeSampler(config).sample({segment}, E, camera);
   ASSERT_GT(nodes.size(), 10u);
   Eigen::Vector2d a, b;

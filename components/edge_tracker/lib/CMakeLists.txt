@@ -16,7 +16,9 @@ vigor_add_library(vigor_edge_tracker
     src/initialiser.cpp
     src/bsp_visibility.cpp
     src/motion_predictor.cpp
+    src/joint_motion.cpp
+    src/pose_verification.cpp
     src/edge_tracker.cpp
     src/tracker_parameters.cpp
-  PUBLIC_DEPS vigor_geometry vigor_scene vigor_runtime_parameters Eigen3::Eigen ${OpenCV_LIBS}
+  PUBLIC_DEPS vigor_geometry vigor_kinematics vigor_scene vigor_runtime_parameters Eigen3::Eigen ${OpenCV_LIBS}
   DEPS spdlog::spdlog)

@@ -17,12 +17,17 @@ void MotionPredictor::reset() {
   last_.reset();
 }
 
+bool MotionPredictor::can_predict(int64_t stamp_ns) const {
+  if (!previous_ || !last_ || stamp_ns <= last_->stamp_ns) return false;
+  const double step = static_cast<double>(last_->stamp_ns - previous_->stamp_ns);
+  return static_cast<double>(stamp_ns - last_->stamp_ns) / step <= max_frames_ahead_;
+}
+
 Eigen::Isometry3d MotionPredictor::predict(const Eigen::Isometry3d& current,
                                            int64_t stamp_ns) const {
-  if (!previous_ || !last_ || stamp_ns <= last_->stamp_ns) return current;
+  if (!can_predict(stamp_ns)) return current;
   const double step = static_cast<double>(last_->stamp_ns - previous_->stamp_ns);
   const double frames_ahead = static_cast<double>(stamp_ns - last_->stamp_ns) / step;
-  if (frames_ahead > max_frames_ahead_) return current;
   const geometry::Vector6d increment = geometry::se3_log(last_->pose * previous_->pose.inverse());
   return geometry::se3_exp(increment * frames_ahead) * current;
 }

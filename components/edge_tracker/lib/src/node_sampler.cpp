@@ -1,5 +1,6 @@
 #include "vigor/edge_tracker/node_sampler.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vigor/edge_tracker/motion_field.hpp>
@@ -26,6 +27,22 @@ NodeSampler::NodeSampler(NodeSamplerConfig config) : config_(config) {
       !(config_.min_edge_separation_px >= 0.0)) {
     throw std::invalid_argument("NodeSampler: spacing_px and near_plane must be > 0, margins >= 0");
   }
+  if (!(config_.min_spacing_px > 0.0 && config_.min_spacing_px <= config_.spacing_px) ||
+      config_.min_nodes < 0 || config_.max_nodes < 0 ||
+      (config_.max_nodes > 0 && config_.max_nodes < config_.min_nodes)) {
+    throw std::invalid_argument(
+        "NodeSampler: 0 < min_spacing_px <= spacing_px and 0 <= min_nodes <= max_nodes expected");
+  }
+}
+
+double NodeSampler::spacing_for(double projected_length_px) const {
+  double spacing = config_.spacing_px;
+  if (config_.min_nodes > 0 && projected_length_px < config_.min_nodes * spacing) {
+    spacing = std::max(config_.min_spacing_px, projected_length_px / config_.min_nodes);
+  } else if (config_.max_nodes > 0 && projected_length_px > config_.max_nodes * spacing) {
+    spacing = projected_length_px / config_.max_nodes;
+  }
+  return spacing;
 }
 
 std::vector<TrackingNode> NodeSampler::sample(const std::vector<ModelSegment>& segments,
@@ -36,18 +53,30 @@ std::vector<TrackingNode> NodeSampler::sample(const std::vector<ModelSegment>& s
   return nodes;
 }
 
-void NodeSampler::sample_into(const std::vector<ModelSegment>& segments,
-                              const Eigen::Isometry3d& camera_from_object,
-                              const geometry::CameraModel& camera,
-                              std::vector<TrackingNode>& out) const {
+double NodeSampler::sample_into(const std::vector<ModelSegment>& segments,
+                                const Eigen::Isometry3d& camera_from_object,
+                                const geometry::CameraModel& camera,
+                                std::vector<TrackingNode>& out) const {
   out.clear();
+  thread_local std::vector<ClippedSegment> clipped;
+  clipped.clear();
+  double length_px = 0;
   for (const ModelSegment& segment : segments) {
-    sample_segment(segment, camera_from_object, camera, out);
+    clipped.push_back(clip_and_measure(segment, camera_from_object, camera));
+    if (clipped.back().length_px >= config_.min_segment_px) length_px += clipped.back().length_px;
   }
-  if (config_.min_edge_separation_px > 0.0) drop_unresolvable_pairs(out);
+  const double spacing = spacing_for(length_px);
+  for (const ClippedSegment& segment : clipped) {
+    if (segment.length_px >= config_.min_segment_px && segment.length_px > 0) {
+      sample_segment(segment, spacing, camera, out);
+    }
+  }
+  if (config_.min_edge_separation_px > 0.0) drop_unresolvable_pairs(out, spacing);
+  return spacing;
 }
 
-void NodeSampler::drop_unresolvable_pairs(std::vector<TrackingNode>& nodes) const {
+void NodeSampler::drop_unresolvable_pairs(std::vector<TrackingNode>& nodes,
+                                          double spacing_px) const {
   // Runs of consecutive nodes of one edge, with the image line through them.
   struct Run {
     size_t begin, end;
@@ -74,7 +103,7 @@ void NodeSampler::drop_unresolvable_pairs(std::vector<TrackingNode>& nodes) cons
   drop.assign(nodes.size(), 0);
   constexpr double kParallelCos = 0.98;
   const double sep = config_.min_edge_separation_px;
-  const double reach = 0.5 * config_.spacing_px;  // beyond the other run's end nodes
+  const double reach = 0.5 * spacing_px;  // beyond the other run's end nodes
   bool any = false;
   for (const Run& a : runs) {
     for (const Run& b : runs) {
@@ -97,56 +126,58 @@ void NodeSampler::drop_unresolvable_pairs(std::vector<TrackingNode>& nodes) cons
   nodes.resize(kept);
 }
 
-void NodeSampler::sample_segment(const ModelSegment& segment,
-                                 const Eigen::Isometry3d& camera_from_object,
-                                 const geometry::CameraModel& camera,
-                                 std::vector<TrackingNode>& out) const {
-  Eigen::Vector3d a_obj = segment.start, b_obj = segment.end;
-  Eigen::Vector3d a = camera_from_object * a_obj, b = camera_from_object * b_obj;
+NodeSampler::ClippedSegment NodeSampler::clip_and_measure(
+    const ModelSegment& segment, const Eigen::Isometry3d& camera_from_object,
+    const geometry::CameraModel& camera) const {
+  ClippedSegment c;
+  c.edge = segment.edge;
+  c.a_obj = segment.start;
+  c.b_obj = segment.end;
+  c.a = camera_from_object * c.a_obj;
+  c.b = camera_from_object * c.b_obj;
   const double near = config_.near_plane;
-  if (a.z() < near && b.z() < near) return;
+  if (c.a.z() < near && c.b.z() < near) return c;
   // Clip to the near plane (same parameter in both frames: the map is affine).
-  if (a.z() < near || b.z() < near) {
-    const double t = (near - a.z()) / (b.z() - a.z());
-    const Eigen::Vector3d c_obj = a_obj + t * (b_obj - a_obj);
-    const Eigen::Vector3d c = a + t * (b - a);
-    if (a.z() < near) {
-      a_obj = c_obj;
-      a = c;
+  if (c.a.z() < near || c.b.z() < near) {
+    const double t = (near - c.a.z()) / (c.b.z() - c.a.z());
+    const Eigen::Vector3d m_obj = c.a_obj + t * (c.b_obj - c.a_obj);
+    const Eigen::Vector3d m = c.a + t * (c.b - c.a);
+    if (c.a.z() < near) {
+      c.a_obj = m_obj;
+      c.a = m;
     } else {
-      b_obj = c_obj;
-      b = c;
+      c.b_obj = m_obj;
+      c.b = m;
     }
   }
-
-  auto point_at = [&](double s, Eigen::Vector3d& p_obj, Eigen::Vector3d& p_cam) {
-    const double t = perspective_parameter(s, a.z(), b.z());
-    p_obj = a_obj + t * (b_obj - a_obj);
-    p_cam = a + t * (b - a);
-  };
-
   // Projected length, piecewise (distortion bends the image of a straight edge).
   double length = 0.0;
   Eigen::Vector2d previous;
   for (int k = 0; k <= kLengthPieces; ++k) {
-    Eigen::Vector3d p_obj, p_cam;
-    point_at(static_cast<double>(k) / kLengthPieces, p_obj, p_cam);
+    const double t =
+        perspective_parameter(static_cast<double>(k) / kLengthPieces, c.a.z(), c.b.z());
     Eigen::Vector2d pixel;
-    if (!camera.project(p_cam, pixel)) return;
+    if (!camera.project(c.a + t * (c.b - c.a), pixel)) return c;
     if (k > 0) length += (pixel - previous).norm();
     previous = pixel;
   }
-  if (!(length >= config_.min_segment_px)) return;
+  c.length_px = std::isfinite(length) ? length : 0.0;
+  return c;
+}
 
-  const int count = std::max(1, static_cast<int>(std::floor(length / config_.spacing_px)));
-  const Eigen::Vector3d direction_cam = b - a;
-  const Eigen::Vector3d direction_object = (b_obj - a_obj).normalized();
+void NodeSampler::sample_segment(const ClippedSegment& segment, double spacing_px,
+                                 const geometry::CameraModel& camera,
+                                 std::vector<TrackingNode>& out) const {
+  const int count = std::max(1, static_cast<int>(std::floor(segment.length_px / spacing_px)));
+  const Eigen::Vector3d direction_cam = segment.b - segment.a;
+  const Eigen::Vector3d direction_object = (segment.b_obj - segment.a_obj).normalized();
   for (int k = 0; k < count; ++k) {
     TrackingNode node;
     node.edge = segment.edge;
     node.direction_object = direction_object;
-    Eigen::Vector3d p_cam;
-    point_at((k + 0.5) / count, node.point_object, p_cam);
+    const double t = perspective_parameter((k + 0.5) / count, segment.a.z(), segment.b.z());
+    node.point_object = segment.a_obj + t * (segment.b_obj - segment.a_obj);
+    const Eigen::Vector3d p_cam = segment.a + t * (segment.b - segment.a);
     Matrix23d J;
     if (!camera.project_with_jacobian(p_cam, node.pixel, J)) continue;
     if (!camera.in_image(node.pixel, config_.border_margin_px)) continue;

@@ -9,6 +9,14 @@ void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
 
   p.declare(key("sampling.spacing_px"), c.sampling.spacing_px, d.sampling.spacing_px,
             "image distance between tracking nodes along an edge (px)", {1.0, 200.0});
+  p.declare(key("sampling.min_spacing_px"), c.sampling.min_spacing_px, d.sampling.min_spacing_px,
+            "finest spacing for a small object in the image (px)", {0.5, 200.0});
+  p.declare(key("sampling.min_nodes"), c.sampling.min_nodes, d.sampling.min_nodes,
+            "fewer nodes at spacing_px: the spacing shrinks towards min_spacing_px (0: never)",
+            {0.0, 100000.0});
+  p.declare(key("sampling.max_nodes"), c.sampling.max_nodes, d.sampling.max_nodes,
+            "more nodes at spacing_px: the spacing grows (the time budget; 0: never)",
+            {0.0, 100000.0});
   p.declare(key("sampling.border_margin_px"), c.sampling.border_margin_px,
             d.sampling.border_margin_px, "nodes nearer the border are dropped (px)", {0.0, 200.0});
   p.declare(key("sampling.min_segment_px"), c.sampling.min_segment_px, d.sampling.min_segment_px,
@@ -67,6 +75,34 @@ void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
             d.quality.max_projection_angle_deg, "mean gradient/normal angle above this: LOST (deg)",
             {1.0, 90.0});
 
+  p.declare(key("initialisation.range_px"), c.initialisation.range_px,
+            d.initialisation.range_px, "search range while INITIALISING (px)", {1.0, 100.0});
+  p.declare(key("initialisation.passes"), c.initialisation.passes, d.initialisation.passes,
+            "sample + search + solve passes per INITIALISING image", {1.0, 20.0});
+  p.declare(key("initialisation.hypotheses"), c.initialisation.hypotheses,
+            d.initialisation.hypotheses,
+            "starts tried on the first image after a (re)start: the start, shifted +-range_px in "
+            "x and y, turned +-roll_deg (1..7)",
+            {1.0, 7.0});
+  p.declare(key("initialisation.roll_deg"), c.initialisation.roll_deg, d.initialisation.roll_deg,
+            "turn of the roll hypotheses about the line of sight (deg)", {0.0, 89.0});
+  p.declare(key("verification.min_contour_explained"), c.verification.min_contour_explained,
+            d.verification.min_contour_explained,
+            "before TRACKING: fraction of the visible-edge nodes that must match an image edge",
+            {0.0, 1.0});
+  p.declare(key("verification.min_gradient_agreement"), c.verification.min_gradient_agreement,
+            d.verification.min_gradient_agreement,
+            "before TRACKING: fraction of the nodes on an image gradient aligned with the edge "
+            "normal",
+            {0.0, 1.0});
+  p.declare(key("verification.agreement_angle_deg"), c.verification.agreement_angle_deg,
+            d.verification.agreement_angle_deg, "gradient within this of the normal: aligned (deg)",
+            {1.0, 89.0});
+  p.declare(key("verification.max_jump_px"), c.verification.max_jump_px,
+            d.verification.max_jump_px,
+            "before TRACKING: RMS image motion of the nodes beyond the predicted motion between "
+            "consecutive images (px)",
+            {0.01, 100.0});
   p.declare(key("passes_per_frame"), c.passes_per_frame, d.passes_per_frame,
             "sample + search + solve passes per image", {1.0, 10.0});
   p.declare(key("refine_range_px"), c.refine_range_px, d.refine_range_px,

@@ -24,6 +24,8 @@ class MotionPredictor {
   // The pose expected at `stamp_ns`, starting from `current`; `current` itself without two
   // observed frames or for a stamp that is not after the last one.
   Eigen::Isometry3d predict(const Eigen::Isometry3d& current, int64_t stamp_ns) const;
+  // Whether predict() would move the pose for `stamp_ns`.
+  bool can_predict(int64_t stamp_ns) const;
 
  private:
   struct Sample {

@@ -21,8 +21,11 @@
 namespace vigor::edge_tracker {
 
 struct QualityConfig {
-  int min_nodes = 30;
-  int min_inliers = 20;
+  // Floors: a pose has 6 degrees of freedom; the node count itself follows the object's size in
+  // the image (NodeSamplerConfig), so the tests that matter are relative (inlier fraction here,
+  // the contour explained by PoseVerifier before TRACKING).
+  int min_nodes = 12;
+  int min_inliers = 10;
   double min_inlier_fraction = 0.25;
   double inlier_weight = 0.5;
   double max_residual_px = 2.0;
