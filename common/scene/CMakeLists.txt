@@ -1,9 +1,13 @@
-# CAD model (OBJ reader, ViSP .cao writer), BSP hidden-line removal (paper §2.3.1-2.3.2) and the
+# CAD model (OBJ, ViSP .cao and STL readers, the forgiving model builder, ViSP .cao writer), BSP hidden-line removal (paper §2.3.1-2.3.2) and the
 # synthetic scene renderer of the simulated cell.
 vigor_add_library(vigor_scene
   SOURCES
+    src/model_loader.cpp
     src/obj_reader.cpp
+    src/cao_reader.cpp
+    src/stl_reader.cpp
     src/model_builder.cpp
+    src/model_repair.cpp
     src/model.cpp
     src/polygon.cpp
     src/bsp.cpp

@@ -1,6 +1,8 @@
-// From a polygon soup to a Model: validation, T-junction removal, coplanar merging (paper §2.3.1:
-// "each node contains the equation of a plane ... together with a list of edges and convex
-// polygons in that plane"), distinct planes, and feature edges.
+// From a polygon soup to a Model: repair (model_repair.cpp), T-junction removal, coplanar merging
+// (paper §2.3.1: "each node contains the equation of a plane ... together with a list of edges and
+// convex polygons in that plane"), distinct planes, and feature edges.
+
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,129 +11,28 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
-
-#include <spdlog/spdlog.h>
 #include <vigor/scene/model.hpp>
 
+#include "model_repair.hpp"
 #include "polygon.hpp"
 
 namespace vigor::scene {
 namespace {
 
 using detail::Points;
-
-std::string at(const std::string& where, const std::vector<int>& lines, size_t index) {
-  if (index < lines.size() && lines[index] > 0) return where + ":" + std::to_string(lines[index]) + ": ";
-  return where + ": ";
-}
+using detail::Polygon;
+using detail::UnionFind;
+using detail::VertexIndex;
 
 std::uint64_t key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) { parent[find(a)] = find(b); }
-};
-
-// Vertices sorted by x, to find those near a segment or a point without an O(n^2) scan.
-class VertexIndex {
- public:
-  VertexIndex(const std::vector<Eigen::Vector3d>& vertices, std::vector<int> used) : vertices_(vertices), order_(std::move(used)) {
-    std::sort(order_.begin(), order_.end(), [&](int a, int b) { return vertices_[a].x() < vertices_[b].x(); });
-  }
-  template <class F>
-  void for_each_in_x(double lo, double hi, F&& f) const {
-    auto first = std::lower_bound(order_.begin(), order_.end(), lo, [&](int v, double x) { return vertices_[v].x() < x; });
-    for (auto it = first; it != order_.end() && vertices_[*it].x() <= hi; ++it) f(*it);
-  }
-
- private:
-  const std::vector<Eigen::Vector3d>& vertices_;
-  std::vector<int> order_;
-};
-
-void check_vertices(const PolygonSoup& soup, const ObjOptions& options, const std::string& where) {
-  const auto& v = soup.vertices;
-  for (size_t i = 0; i < v.size(); ++i)
-    if (!v[i].allFinite()) throw std::runtime_error(at(where, soup.vertex_lines, i) + "vertex coordinate is NaN or infinite");
-  std::vector<int> all(v.size());
-  std::iota(all.begin(), all.end(), 0);
-  const double tol = options.duplicate_vertex_tolerance;
-  VertexIndex index(v, all);
-  for (size_t i = 0; i < v.size(); ++i) {
-    index.for_each_in_x(v[i].x() - tol, v[i].x() + tol, [&](int j) {
-      if (static_cast<size_t>(j) <= i || (v[j] - v[i]).norm() > tol) return;
-      std::string first = "v " + std::to_string(i + 1);
-      if (i < soup.vertex_lines.size()) first += " (line " + std::to_string(soup.vertex_lines[i]) + ")";
-      throw std::runtime_error(at(where, soup.vertex_lines, j) + "duplicate vertex: v " + std::to_string(j + 1) +
-                               " has the same coordinates as " + first);
-    });
-  }
-}
-
-// A validated input polygon.
-struct Polygon {
-  std::vector<int> loop;
-  std::vector<std::vector<int>> parts;  // convex
-  Eigen::Vector3d normal;
-  double d = 0;
-  double area = 0;
-};
-
-Polygon make_polygon(const PolygonSoup& soup, size_t k, const ObjOptions& options, const std::string& where) {
-  const auto& indices = soup.polygons[k];
-  const std::string here = at(where, soup.polygon_lines, k);
-  if (indices.size() < 3) throw std::runtime_error(here + "degenerate face: fewer than 3 vertices");
-  const int count = static_cast<int>(soup.vertices.size());
-  Points points;
-  for (size_t i = 0; i < indices.size(); ++i) {
-    const int v = indices[i];
-    if (v < 0 || v >= count)
-      throw std::runtime_error(here + "vertex index " + std::to_string(v + 1) + " out of range (1.." + std::to_string(count) + ")");
-    for (size_t j = 0; j < i; ++j)
-      if (indices[j] == v) throw std::runtime_error(here + "degenerate face: vertex " + std::to_string(v + 1) + " repeated");
-    points.push_back(soup.vertices[v]);
-  }
-  Polygon polygon;
-  polygon.loop = indices;
-  const Eigen::Vector3d newell = detail::newell_normal(points);
-  polygon.area = 0.5 * newell.norm();
-  if (!(polygon.area > options.min_face_area))
-    throw std::runtime_error(here + "degenerate face: zero area (collinear vertices)");
-  polygon.normal = newell.normalized();
-  const double error = detail::planarity_error(points, polygon.normal);
-  if (error > options.planarity_tolerance)
-    throw std::runtime_error(here + "non-planar face: a vertex is " + std::to_string(error) +
-                             " m from the face's plane (tolerance " + std::to_string(options.planarity_tolerance) + " m)");
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p;
-  polygon.d = -polygon.normal.dot(centroid / static_cast<double>(points.size()));
-  if (detail::is_convex(points, polygon.normal)) {
-    polygon.parts.push_back(indices);
-  } else {
-    std::vector<std::array<int, 3>> triangles;
-    // A self-intersecting loop either has no ear left or its ears do not add up to its area.
-    double ears = 0;
-    const bool clipped = detail::ear_clip(points, polygon.normal, triangles);
-    for (const auto& t : triangles)
-      ears += 0.5 * (points[t[1]] - points[t[0]]).cross(points[t[2]] - points[t[0]]).norm();
-    if (!clipped || std::abs(ears - polygon.area) > 1e-9 * polygon.area)
-      throw std::runtime_error(here + "face is not a simple polygon (self-intersecting)");
-    for (const auto& t : triangles) polygon.parts.push_back({indices[t[0]], indices[t[1]], indices[t[2]]});
-  }
-  return polygon;
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
 }
 
 // Inserts into each side of `loop` the vertices lying on it, so that neighbouring faces share
 // whole sides (no T-junctions) and edges can be paired by their end points.
-void insert_vertices_on_sides(std::vector<int>& loop, const std::vector<Eigen::Vector3d>& v, const VertexIndex& index,
-                              double tol) {
+void insert_vertices_on_sides(std::vector<int>& loop, const std::vector<Eigen::Vector3d>& v,
+                              const VertexIndex& index, double tol) {
   std::vector<int> result;
   for (size_t i = 0; i < loop.size(); ++i) {
     const int a = loop[i], b = loop[(i + 1) % loop.size()];
@@ -139,22 +40,24 @@ void insert_vertices_on_sides(std::vector<int>& loop, const std::vector<Eigen::V
     const Eigen::Vector3d ab = v[b] - v[a];
     const double length2 = ab.squaredNorm();
     std::vector<std::pair<double, int>> on_side;
-    index.for_each_in_x(std::min(v[a].x(), v[b].x()) - tol, std::max(v[a].x(), v[b].x()) + tol, [&](int c) {
-      if (c == a || c == b) return;
-      const double t = (v[c] - v[a]).dot(ab) / length2;
-      if (t <= 0 || t >= 1) return;
-      if ((v[a] + t * ab - v[c]).norm() <= tol) on_side.emplace_back(t, c);
-    });
+    index.for_each_in_x(std::min(v[a].x(), v[b].x()) - tol, std::max(v[a].x(), v[b].x()) + tol,
+                        [&](int c) {
+                          if (c == a || c == b) return;
+                          const double t = (v[c] - v[a]).dot(ab) / length2;
+                          if (t <= 0 || t >= 1) return;
+                          if ((v[a] + t * ab - v[c]).norm() <= tol) on_side.emplace_back(t, c);
+                        });
     std::sort(on_side.begin(), on_side.end());
     for (const auto& [t, c] : on_side) result.push_back(c);
   }
   loop = std::move(result);
 }
 
-bool coplanar(const Polygon& p, const Polygon& q, const std::vector<Eigen::Vector3d>& v, const ObjOptions& options) {
+bool coplanar(const Polygon& p, const Polygon& q, const std::vector<Eigen::Vector3d>& v,
+              const ModelOptions& options, double tolerance) {
   if (p.normal.dot(q.normal) < std::cos(options.coplanar_angle)) return false;
   for (int i : q.loop)
-    if (std::abs(p.normal.dot(v[i]) + p.d) > options.planarity_tolerance) return false;
+    if (std::abs(p.normal.dot(v[i]) + p.d) > tolerance) return false;
   return true;
 }
 
@@ -188,7 +91,8 @@ std::vector<std::vector<int>> chain_loops(const std::vector<std::pair<int, int>>
   return loops;
 }
 
-double signed_area(const std::vector<int>& loop, const std::vector<Eigen::Vector3d>& v, const Eigen::Vector3d& n) {
+double signed_area(const std::vector<int>& loop, const std::vector<Eigen::Vector3d>& v,
+                   const Eigen::Vector3d& n) {
   Points points;
   for (int i : loop) points.push_back(v[i]);
   return 0.5 * detail::newell_normal(points).dot(n);
@@ -196,45 +100,43 @@ double signed_area(const std::vector<int>& loop, const std::vector<Eigen::Vector
 
 }  // namespace
 
-Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std::string& where) {
-  check_vertices(soup, options, where);
-  if (soup.polygons.empty()) throw std::runtime_error(where + ": empty model (no faces)");
-
+Model build_model(const PolygonSoup& soup, const ModelOptions& options, const std::string& where) {
+  const detail::SoupLocator locate(soup, where);
+  const detail::Tolerances tolerance = detail::check_soup(soup, options, locate);
   std::vector<Polygon> polygons;
-  polygons.reserve(soup.polygons.size());
-  for (size_t k = 0; k < soup.polygons.size(); ++k) polygons.push_back(make_polygon(soup, k, options, where));
-
-  const auto& v = soup.vertices;
-  std::vector<int> used;
   {
-    std::vector<bool> is_used(v.size(), false);
-    for (const auto& p : polygons)
-      for (int i : p.loop) is_used[i] = true;
-    for (size_t i = 0; i < v.size(); ++i)
-      if (is_used[i]) used.push_back(static_cast<int>(i));
-  }
-  const VertexIndex index(v, used);
-  for (auto& p : polygons) {
-    insert_vertices_on_sides(p.loop, v, index, options.planarity_tolerance);
-    for (auto& part : p.parts) insert_vertices_on_sides(part, v, index, options.planarity_tolerance);
-  }
+    detail::Warnings warnings(where);
+    const std::vector<int> welded = detail::weld_vertices(soup, tolerance.weld, locate, warnings);
+    polygons = detail::clean_polygons(soup, welded, options, tolerance.planarity, locate, warnings);
+    if (polygons.empty())
+      throw std::runtime_error(
+          where + ": no faces" +
+          (soup.polygons.empty() ? std::string() : " left (all were degenerate)"));
 
-  // Directed half-edges: each must be used once (consistent orientation, manifold).
+    const auto& v = soup.vertices;
+    std::vector<int> used;
+    {
+      std::vector<bool> is_used(v.size(), false);
+      for (const auto& p : polygons)
+        for (int i : p.loop) is_used[i] = true;
+      for (size_t i = 0; i < v.size(); ++i)
+        if (is_used[i]) used.push_back(static_cast<int>(i));
+    }
+    const VertexIndex index(v, used);
+    for (auto& p : polygons) {
+      insert_vertices_on_sides(p.loop, v, index, tolerance.planarity);
+      for (auto& part : p.parts) insert_vertices_on_sides(part, v, index, tolerance.planarity);
+    }
+    detail::orient_polygons(polygons, v, options, locate, warnings);
+  }
+  const auto& v = soup.vertices;
+
+  // Directed half-edges, each used once now that the polygons agree.
   std::unordered_map<std::uint64_t, int> half_edge_polygon;
   for (size_t k = 0; k < polygons.size(); ++k) {
     const auto& loop = polygons[k].loop;
-    for (size_t i = 0; i < loop.size(); ++i) {
-      const int a = loop[i], b = loop[(i + 1) % loop.size()];
-      auto [it, inserted] = half_edge_polygon.emplace(key(a, b), static_cast<int>(k));
-      if (!inserted) {
-        std::string other = at(where, soup.polygon_lines, it->second);
-        throw std::runtime_error(at(where, soup.polygon_lines, k) + "edge v " + std::to_string(a + 1) + " - v " +
-                                 std::to_string(b + 1) + " is used in the same direction by another face (" +
-                                 other.substr(0, other.size() - 2) +
-                                 "): faces must all run counter-clockwise seen from outside, and an edge may join "
-                                 "only two faces");
-      }
-    }
+    for (size_t i = 0; i < loop.size(); ++i)
+      half_edge_polygon.emplace(key(loop[i], loop[(i + 1) % loop.size()]), static_cast<int>(k));
   }
 
   UnionFind groups(polygons.size());
@@ -242,7 +144,8 @@ Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std:
     for (const auto& [k, p] : half_edge_polygon) {
       const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
       auto reverse = half_edge_polygon.find(key(b, a));
-      if (reverse != half_edge_polygon.end() && coplanar(polygons[p], polygons[reverse->second], v, options))
+      if (reverse != half_edge_polygon.end() &&
+          coplanar(polygons[p], polygons[reverse->second], v, options, tolerance.planarity))
         groups.unite(p, reverse->second);
     }
   }
@@ -264,7 +167,8 @@ Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std:
 
   for (size_t f = 0; f < members.size(); ++f) {
     Face face;
-    Eigen::Vector3d weighted_normal = Eigen::Vector3d::Zero(), weighted_centroid = Eigen::Vector3d::Zero();
+    Eigen::Vector3d weighted_normal = Eigen::Vector3d::Zero(),
+                    weighted_centroid = Eigen::Vector3d::Zero();
     double area = 0;
     std::vector<std::pair<int, int>> boundary;
     for (int k : members[f]) {
@@ -278,7 +182,8 @@ Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std:
       for (size_t i = 0; i < p.loop.size(); ++i) {
         const int a = p.loop[i], b = p.loop[(i + 1) % p.loop.size()];
         auto reverse = half_edge_polygon.find(key(b, a));
-        if (reverse == half_edge_polygon.end() || face_of_polygon[reverse->second] != static_cast<int>(f))
+        if (reverse == half_edge_polygon.end() ||
+            face_of_polygon[reverse->second] != static_cast<int>(f))
           boundary.emplace_back(a, b);
       }
     }
@@ -288,8 +193,8 @@ Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std:
     try {
       loops = chain_loops(boundary);
     } catch (const std::runtime_error& e) {
-      throw std::runtime_error(at(where, soup.polygon_lines, members[f][0]) + "cannot build the boundary of this face: " +
-                               e.what());
+      throw std::runtime_error(locate.polygon(polygons[members[f][0]].source) +
+                               "cannot build the boundary of this face: " + e.what());
     }
     size_t outer = 0;
     for (size_t i = 1; i < loops.size(); ++i)
@@ -304,7 +209,8 @@ Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std:
   std::unordered_map<std::uint64_t, int> side_face;
   for (size_t f = 0; f < model.faces.size(); ++f) {
     auto add = [&](const std::vector<int>& loop) {
-      for (size_t i = 0; i < loop.size(); ++i) side_face[key(loop[i], loop[(i + 1) % loop.size()])] = static_cast<int>(f);
+      for (size_t i = 0; i < loop.size(); ++i)
+        side_face[key(loop[i], loop[(i + 1) % loop.size()])] = static_cast<int>(f);
     };
     add(model.faces[f].vertices);
     for (const auto& hole : model.faces[f].holes) add(hole);
@@ -322,7 +228,8 @@ Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std:
         auto reverse = side_face.find(key(b, a));
         if (reverse != side_face.end()) {
           edge.right_face = reverse->second;
-          const double c = model.faces[f].plane.head<3>().dot(model.faces[edge.right_face].plane.head<3>());
+          const double c =
+              model.faces[f].plane.head<3>().dot(model.faces[edge.right_face].plane.head<3>());
           edge.dihedral_angle = std::acos(std::clamp(c, -1.0, 1.0));
           edge.trackable = edge.dihedral_angle > options.feature_angle;
         } else {
@@ -341,9 +248,11 @@ Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std:
     Face& face = model.faces[f];
     for (size_t p = 0; p < model.planes.size() && face.plane_index < 0; ++p) {
       const Eigen::Vector4d& e = model.planes[p].equation;
-      if (std::abs(e.head<3>().dot(face.plane.head<3>())) < std::cos(options.coplanar_angle)) continue;
+      if (std::abs(e.head<3>().dot(face.plane.head<3>())) < std::cos(options.coplanar_angle))
+        continue;
       bool on_plane = true;
-      for (int i : face.vertices) on_plane = on_plane && std::abs(e.head<3>().dot(v[i]) + e[3]) <= options.planarity_tolerance;
+      for (int i : face.vertices)
+        on_plane = on_plane && std::abs(e.head<3>().dot(v[i]) + e[3]) <= tolerance.planarity;
       if (on_plane) face.plane_index = static_cast<int>(p);
     }
     if (face.plane_index < 0) {
@@ -353,18 +262,12 @@ Model build_model(const PolygonSoup& soup, const ObjOptions& options, const std:
     model.planes[face.plane_index].faces.push_back(static_cast<int>(f));
   }
 
-  // A closed surface must enclose a positive volume (outward normals).
-  const bool closed = std::all_of(model.edges.begin(), model.edges.end(), [](const Edge& e) { return e.right_face >= 0; });
-  if (closed) {
-    double volume = 0;
-    for (const auto& face : model.faces)
-      for (const auto& part : face.convex_parts)
-        for (size_t i = 1; i + 1 < part.size(); ++i) volume += v[part[0]].dot(v[part[i]].cross(v[part[i + 1]])) / 6.0;
-    if (volume < 0)
-      throw std::runtime_error(where + ": faces run clockwise seen from outside (the closed surface's normals point inwards)");
-  }
-  spdlog::debug("{}: {} faces, {} planes, {} edges ({} trackable)", where, model.faces.size(), model.planes.size(),
-                model.edges.size(), model.trackable_edges().size());
+  if (model.trackable_edges().empty())
+    throw std::runtime_error(
+        where + ": nothing to track: no feature edge (every edge joins two faces at less than " +
+        std::to_string(options.feature_angle * 180 / 3.14159265358979323846) + " degrees)");
+  spdlog::debug("{}: {} faces, {} planes, {} edges ({} trackable)", where, model.faces.size(),
+                model.planes.size(), model.edges.size(), model.trackable_edges().size());
   return model;
 }
 

@@ -7,59 +7,34 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
-
-#include <spdlog/spdlog.h>
 #include <vigor/scene/model.hpp>
+
+#include "reader_support.hpp"
 
 namespace vigor::scene {
 namespace {
 
-class LineError {
- public:
-  LineError(const std::string& path, int line) : prefix_(path + ":" + std::to_string(line) + ": ") {}
-  [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error(prefix_ + what); }
-
- private:
-  std::string prefix_;
-};
-
-std::vector<std::string_view> split_whitespace(std::string_view text) {
-  std::vector<std::string_view> tokens;
-  size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r')) ++i;
-    const size_t start = i;
-    while (i < text.size() && text[i] != ' ' && text[i] != '\t' && text[i] != '\r') ++i;
-    if (i > start) tokens.push_back(text.substr(start, i - start));
-  }
-  return tokens;
-}
-
-double parse_number(std::string_view token, const LineError& error) {
-  double value = 0;
-  const char* end = token.data() + token.size();
-  auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ec != std::errc() || ptr != end) error.fail("expected a number, got '" + std::string(token) + "'");
-  if (!std::isfinite(value)) error.fail("number is NaN or infinite: '" + std::string(token) + "'");
-  return value;
-}
+using detail::LineError;
+using detail::parse_number;
+using detail::split_whitespace;
 
 // OBJ indices are 1-based; negative ones count back from the last element defined so far.
 int parse_index(std::string_view token, int defined, const char* what, const LineError& error) {
   int value = 0;
   const char* end = token.data() + token.size();
   auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ec != std::errc() || ptr != end) error.fail(std::string("expected a ") + what + " index, got '" + std::string(token) + "'");
+  if (ec != std::errc() || ptr != end)
+    error.fail(std::string("expected a ") + what + " index, got '" + std::string(token) + "'");
   const int resolved = value > 0 ? value - 1 : defined + value;
   if (value == 0 || resolved < 0 || resolved >= defined)
-    error.fail(std::string(what) + " index " + std::to_string(value) + " out of range (" + std::to_string(defined) +
-               " defined so far)");
+    error.fail(std::string(what) + " index " + std::to_string(value) + " out of range (" +
+               std::to_string(defined) + " defined so far)");
   return resolved;
 }
 
 }  // namespace
 
-Model load_obj(const std::string& path, const ObjOptions& options) {
+Model load_obj(const std::string& path, const ModelOptions& options) {
   std::ifstream file(path);
   if (!file) throw std::runtime_error(path + ": cannot open file");
   PolygonSoup soup;
@@ -87,8 +62,10 @@ Model load_obj(const std::string& path, const ObjOptions& options) {
     if (keyword == "v") {
       // x y z [w] or x y z r g b (vertex colours, ignored).
       if (arguments != 3 && arguments != 4 && arguments != 6)
-        error.fail("'v' expects 3 coordinates (optionally w, or r g b), got " + std::to_string(arguments) + " values");
-      Eigen::Vector3d p(parse_number(tokens[1], error), parse_number(tokens[2], error), parse_number(tokens[3], error));
+        error.fail("'v' expects 3 coordinates (optionally w, or r g b), got " +
+                   std::to_string(arguments) + " values");
+      Eigen::Vector3d p(parse_number(tokens[1], error), parse_number(tokens[2], error),
+                        parse_number(tokens[3], error));
       for (size_t i = 4; i <= arguments; ++i) parse_number(tokens[i], error);
       if (arguments == 4) {
         const double w = parse_number(tokens[4], error);
@@ -106,13 +83,15 @@ Model load_obj(const std::string& path, const ObjOptions& options) {
       for (size_t i = 1; i <= arguments; ++i) parse_number(tokens[i], error);
       ++normals;
     } else if (keyword == "f") {
-      if (arguments < 3) error.fail("'f' needs at least 3 vertices, got " + std::to_string(arguments));
+      if (arguments < 3)
+        error.fail("'f' needs at least 3 vertices, got " + std::to_string(arguments));
       std::vector<int> polygon;
       for (size_t i = 1; i <= arguments; ++i) {
         // v, v/vt, v//vn or v/vt/vn
         const std::string_view token = tokens[i];
         const size_t slash = token.find('/');
-        polygon.push_back(parse_index(token.substr(0, slash), static_cast<int>(soup.vertices.size()), "vertex", error));
+        polygon.push_back(parse_index(token.substr(0, slash),
+                                      static_cast<int>(soup.vertices.size()), "vertex", error));
         if (slash == std::string_view::npos) continue;
         const std::string_view rest = token.substr(slash + 1);
         const size_t slash2 = rest.find('/');
@@ -121,10 +100,12 @@ Model load_obj(const std::string& path, const ObjOptions& options) {
         if (slash2 != std::string_view::npos) {
           const std::string_view vn = rest.substr(slash2 + 1);
           if (vn.empty() || vn.find('/') != std::string_view::npos)
-            error.fail("malformed face vertex '" + std::string(token) + "' (expected v, v/vt, v//vn or v/vt/vn)");
+            error.fail("malformed face vertex '" + std::string(token) +
+                       "' (expected v, v/vt, v//vn or v/vt/vn)");
           parse_index(vn, normals, "normal", error);
         } else if (vt.empty()) {
-          error.fail("malformed face vertex '" + std::string(token) + "' (expected v, v/vt, v//vn or v/vt/vn)");
+          error.fail("malformed face vertex '" + std::string(token) +
+                     "' (expected v, v/vt, v//vn or v/vt/vn)");
         }
       }
       soup.polygons.push_back(std::move(polygon));
@@ -134,30 +115,24 @@ Model load_obj(const std::string& path, const ObjOptions& options) {
     } else if (keyword == "g" || keyword == "s" || keyword == "usemtl" || keyword == "mtllib") {
       // grouping, smoothing and materials do not change the geometry
     } else {
-      static const char* const kFreeForm[] = {"vp", "cstype", "deg", "bmat", "step", "curv", "curv2", "surf",
-                                              "parm", "trim", "hole", "scrv", "sp", "end", "con"};
+      static const char* const kFreeForm[] = {"vp",   "cstype", "deg",  "bmat", "step",
+                                              "curv", "curv2",  "surf", "parm", "trim",
+                                              "hole", "scrv",   "sp",   "end",  "con"};
       for (const char* word : kFreeForm)
         if (keyword == word)
-          error.fail("unsupported statement '" + std::string(keyword) +
-                     "': free-form curves and surfaces are not supported, export the model as polygons");
+          error.fail(
+              "unsupported statement '" + std::string(keyword) +
+              "': free-form curves and surfaces are not supported, export the model as polygons");
       if (keyword == "l" || keyword == "p")
-        error.fail("unsupported statement '" + std::string(keyword) + "': the model must be made of faces only");
+        error.fail("unsupported statement '" + std::string(keyword) +
+                   "': the model must be made of faces only");
       error.fail("unsupported statement '" + std::string(keyword) + "'");
     }
   }
   if (!pending.empty()) LineError(path, statement_line).fail("file ends inside a continued line");
   if (soup.polygons.empty()) throw std::runtime_error(path + ": empty model (no faces)");
   Model model = build_model(soup, options, path);
-  model.source_path = path;
-  if (!object_name.empty()) {
-    model.name = object_name;
-  } else {
-    const size_t slash = path.find_last_of('/');
-    std::string stem = path.substr(slash == std::string::npos ? 0 : slash + 1);
-    model.name = stem.substr(0, stem.find_last_of('.'));
-  }
-  spdlog::info("{}: model '{}': {} faces, {} planes, {} edges ({} trackable)", path, model.name, model.faces.size(),
-               model.planes.size(), model.edges.size(), model.trackable_edges().size());
+  detail::finish_model(model, path, object_name);
   return model;
 }
 
