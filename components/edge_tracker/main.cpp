@@ -25,7 +25,7 @@ struct EdgeTrackerComponentConfig {
   EdgeTrackerConfig tracker;
 
   void declare(runtime::Parameters& p) {
-    p.declare("model_file", model_file, "", "CAD model (Wavefront OBJ, metres)");
+    p.declare("model_file", model_file, "", "CAD model (Wavefront .obj, ViSP .cao or STL .stl; metres)");
     p.declare("camera_info_file", camera_info_file, "", "camera_info YAML of the camera");
     p.declare("camera_id", camera_id, "eye", "Camera whose topics are read (camera/<id>/...)");
     p.declare("image_source", image_source, "frame",
@@ -110,7 +110,7 @@ class EdgeTrackerComponent {
  private:
   static scene::Model load_model(const EdgeTrackerComponentConfig& c) {
     if (c.model_file.empty()) throw runtime::ConfigError("model_file: required");
-    return scene::load_obj(c.model_file);  // errors name the file and line
+    return scene::load_model(c.model_file);  // errors name the file and line
   }
   static geometry::CameraIntrinsics load_intrinsics(const EdgeTrackerComponentConfig& c) {
     if (c.camera_info_file.empty()) throw runtime::ConfigError("camera_info_file: required");

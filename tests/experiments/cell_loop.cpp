@@ -29,7 +29,7 @@ JointVector to_joints(const controller_link::JointArray& a) {
 
 edge_tracker::EdgeTracker make_tracker(const CellLoopConfig& c) {
   return edge_tracker::EdgeTracker(
-      std::make_shared<edge_tracker::BspVisibility>(scene::load_obj(c.tracker_model_file)),
+      std::make_shared<edge_tracker::BspVisibility>(scene::load_model(c.tracker_model_file)),
       geometry::CameraModel(c.tracker_intrinsics), c.tracker);
 }
 

@@ -33,7 +33,7 @@ json tracker_jitter(const ExperimentOptions& options) {
   const int skip = 10;  // convergence from the start offset: done after 3-5 frames
   if (frames <= skip + 1) throw std::runtime_error("--frames: tracker_jitter needs more than 11");
   const scene::Model model =
-      scene::load_obj(experiments::source_path("deploy/models/ship_part.obj"));
+      scene::load_model(experiments::source_path("deploy/models/ship_part.obj"));
   const geometry::CameraModel camera{geometry::CameraIntrinsics{}};  // 640x480, f 800
   // 0.30 m from an aim point on the plate, oblique (square-on is nearly degenerate in depth). At
   // 0.30 m the whole part does not fit in the view; aimed at its centre, both ends of the
@@ -95,7 +95,7 @@ json tracker_sequence(const ExperimentOptions& options) {
   if (options.frames > 0) spec.frames = options.frames;
   const experiments::Trajectory path = experiments::make_trajectory(spec);
   const scene::Model model =
-      scene::load_obj(experiments::source_path("deploy/models/ship_part.obj"));
+      scene::load_model(experiments::source_path("deploy/models/ship_part.obj"));
   const geometry::CameraModel camera{geometry::CameraIntrinsics{}};
   scene::RenderOptions clear;  // noise sigma 2, textured table clutter (the defaults)
   clear.noise_sigma = 2.0;

@@ -109,7 +109,7 @@ json tracker_intrinsics(const ExperimentOptions& options) {
   if (options.frames > 0) spec.frames = options.frames;
   const experiments::Trajectory path = experiments::make_trajectory(spec);
   const scene::Model model =
-      scene::load_obj(experiments::source_path("deploy/models/ship_part.obj"));
+      scene::load_model(experiments::source_path("deploy/models/ship_part.obj"));
   const geometry::CameraIntrinsics truth_k;  // 640x480, f 800, (319.5, 239.5)
   geometry::CameraIntrinsics start_k = truth_k;
   start_k.fx *= 1 + kFocalOff;

@@ -208,7 +208,7 @@ json settings_json(const experiments::VispEdgeSettings& s) {
 
 json tracker_vs_visp(const ExperimentOptions& options) {
   const scene::Model model =
-      scene::load_obj(experiments::source_path("deploy/models/ship_part.obj"));
+      scene::load_model(experiments::source_path("deploy/models/ship_part.obj"));
   const geometry::CameraModel camera{geometry::CameraIntrinsics{}};  // 640x480, f 800, undistorted
   const std::string cao = (std::filesystem::temp_directory_path() /
                            ("vigor_tracker_vs_visp_" + std::to_string(::getpid()) + ".cao"))

@@ -37,7 +37,7 @@ class TrackCli : public ::testing::Test {
                ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(folder_);
     fs::create_directories(folder_ / "images");
-    const scene::Model model = scene::load_obj(source_path("deploy/models/ship_part.obj"));
+    const scene::Model model = scene::load_model(source_path("deploy/models/ship_part.obj"));
     const geometry::CameraModel camera{geometry::CameraIntrinsics{}};
     scene::SceneRenderer renderer(model, camera, {});
     // Small motion: the camera slides 1 mm and turns 0.1 deg per frame around a mid view.

@@ -61,7 +61,7 @@ TEST(RigView, TheWorkpieceHidesNoPatchFromEitherCamera) {
   // geometry must make that true: no face of the block crosses a camera's ray to a patch.
   const auto config = rig_config();
   const auto view = sim_camera::RigView::from_config(config);
-  const scene::Model block = scene::load_obj(config.model_file);
+  const scene::Model block = scene::load_model(config.model_file);
   const auto arm = kinematics::rx90_model();
   for (const auto& q : {kinematics::rx90_ready_joints(), working_pose()}) {
     const Eigen::Isometry3d part_from_flange =

@@ -174,7 +174,7 @@ class SpoiltTargets : public ::testing::Test {
   SpoiltTargets()
       : config_(rig_config()),
         view_(sim_camera::RigView::from_config(config_)),
-        model_(scene::load_obj(config_.model_file)),
+        model_(scene::load_model(config_.model_file)),
         camera_(view_.camera(0).intrinsics),
         renderer_(model_, camera_, config_.render_options()),
         camera_from_part_(view_.camera(0).base_from_camera.inverse() * view_.base_from_part()) {

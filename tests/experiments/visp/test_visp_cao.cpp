@@ -15,7 +15,7 @@ namespace vigor::experiments {
 namespace {
 
 struct CleanScene {
-  scene::Model model = scene::load_obj(source_path("deploy/models/ship_part.obj"));
+  scene::Model model = scene::load_model(source_path("deploy/models/ship_part.obj"));
   geometry::CameraIntrinsics intrinsics;  // 640x480, f 800, no distortion
   // tracker_jitter's view: 0.30 m, oblique, aimed 6 cm towards +x.
   Eigen::Isometry3d truth = look_at(

@@ -17,7 +17,7 @@ EyeInHandView::EyeInHandView(kinematics::ArmModel arm, cell::CellModel cell, sce
 EyeInHandView EyeInHandView::from_config(const CellViewConfig& config) {
   scene::Model model;
   try {
-    model = scene::load_obj(config.model_file);
+    model = scene::load_model(config.model_file);
   } catch (const std::exception& e) {
     throw std::runtime_error("model_file: " + std::string(e.what()));
   }

@@ -22,7 +22,7 @@ namespace vigor::sim_camera {
 void RigViewConfig::declare(runtime::Parameters& p) {
   cell.declare(p);
   rig.declare(p);
-  p.declare("model_file", model_file, VIGOR_DEFAULT_RIG_MODEL_FILE, "CAD model of the part (OBJ)");
+  p.declare("model_file", model_file, VIGOR_DEFAULT_RIG_MODEL_FILE, "CAD model of the part (.obj, .cao or .stl)");
   p.declare("patches_file", patches_file, VIGOR_DEFAULT_PATCHES_FILE,
             "the effector's control patches (positions in the flange frame, radius, normal)");
   p.declare("targets_file", targets_file, VIGOR_DEFAULT_TARGETS_FILE,
@@ -77,7 +77,7 @@ RigView::RigView(kinematics::ArmModel arm, const RigViewConfig& config, scene::M
 RigView RigView::from_config(const RigViewConfig& config) {
   scene::Model model;
   try {
-    model = scene::load_obj(config.model_file);
+    model = scene::load_model(config.model_file);
   } catch (const std::exception& e) {
     throw std::runtime_error("model_file: " + std::string(e.what()));
   }
