@@ -17,6 +17,7 @@
 #include <vigor/test/files.hpp>
 
 #include "log_capture.hpp"
+#include "test_support.hpp"
 
 namespace vigor::scene {
 namespace {
@@ -195,6 +196,21 @@ TEST_F(ImportTest, CaoOldFilesWithoutCylinderSectionsLoad) {
   expect_cube(load_cao(write(
       "old.cao",
       cao_cube("6\n4 0 4 5 1\n4 1 5 6 2\n4 6 7 3 2\n4 3 7 4 0\n4 0 1 2 3\n4 7 6 5 4\n", ""))));
+}
+
+TEST_F(ImportTest, ExportedCaoLoadsBackToTheSameModel) {
+  for (const std::string& source : {test::ship_part_path(), test::comb_path()}) {
+    const Model model = load_obj(source);
+    const std::string path = (dir_ / "exported.cao").string();
+    model.export_cao(path);
+    test::LogCapture log;
+    const Model back = load_cao(path);
+    EXPECT_EQ(back.faces.size(), model.faces.size()) << source;
+    EXPECT_EQ(back.planes.size(), model.planes.size()) << source;
+    EXPECT_EQ(back.edges.size(), model.edges.size()) << source;
+    EXPECT_EQ(back.trackable_edges().size(), model.trackable_edges().size()) << source;
+    EXPECT_EQ(log.text(), "") << source;
+  }
 }
 
 TEST_F(ImportTest, CaoErrorsNameFileAndLine) {
