@@ -25,7 +25,8 @@ struct EdgeTrackerComponentConfig {
   EdgeTrackerConfig tracker;
 
   void declare(runtime::Parameters& p) {
-    p.declare("model_file", model_file, "", "CAD model (Wavefront .obj, ViSP .cao or STL .stl; metres)");
+    p.declare("model_file", model_file, "",
+              "CAD model (Wavefront .obj, ViSP .cao or STL .stl; metres)");
     p.declare("camera_info_file", camera_info_file, "", "camera_info YAML of the camera");
     p.declare("camera_id", camera_id, "eye", "Camera whose topics are read (camera/<id>/...)");
     p.declare("image_source", image_source, "frame",

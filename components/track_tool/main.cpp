@@ -54,7 +54,8 @@ Setup prepare(const Options& options) {
   if (!fs::is_regular_file(options.model)) {
     throw std::runtime_error(options.model + ": no such model file (--model)");
   }
-  setup.visibility = std::make_shared<edge_tracker::BspVisibility>(scene::load_model(options.model));
+  setup.visibility =
+      std::make_shared<edge_tracker::BspVisibility>(scene::load_model(options.model));
   if (!fs::is_regular_file(options.camera)) {
     throw std::runtime_error(options.camera + ": no such camera file (--camera)");
   }
@@ -158,7 +159,8 @@ int main(int argc, char** argv) {
       "bad input.",
       "vigor track"};
   Options options;
-  app.add_option("--model", options.model, "CAD model of the object: Wavefront .obj, ViSP .cao or STL .stl (metres)")
+  app.add_option("--model", options.model,
+                 "CAD model of the object: Wavefront .obj, ViSP .cao or STL .stl (metres)")
       ->required();
   app.add_option("--camera", options.camera,
                  "ROS camera_info YAML (image_width, image_height, camera_matrix, "

@@ -417,6 +417,23 @@ TEST(ViSPModels, LoadAsViSPDraws) {
                 HasSubstr(": no faces: only 2 cylinders or circles, which are not supported"));
   }
   {
+    // The open box of the castle simulation: four faces, their normals outwards; its "top" points
+    // repeat two of the "right" ones.
+    test::LogCapture log;
+    const Model box = load_model(kViSPImages + "/mbt-depth/Castle-simu/Models/cube.cao");
+    EXPECT_EQ(box.faces.size(), 4u);
+    EXPECT_EQ(box.edges.size(), 11u);
+    EXPECT_THAT(
+        log.text(),
+        HasSubstr(
+            "cube.cao: 2 duplicate vertices (closer than 1.73e-08 m) welded, the first line 18 "
+            "onto line 13"));
+    expect_outward(box);
+    std::printf("castle-simu cube: %zu faces, %zu planes, %zu edges (%zu trackable)\n%s",
+                box.faces.size(), box.planes.size(), box.edges.size(), box.trackable_edges().size(),
+                log.text().c_str());
+  }
+  {
     // The castle: a floor whose point 02 is 70 um below the others, four tower walls of which the
     // left one is 0.75 mm out of plane; floor and tower do not share points.
     test::LogCapture log;

@@ -14,7 +14,8 @@ void CellViewConfig::declare(runtime::Parameters& p) {
   using runtime::Range;
   cell.declare(p);
 
-  p.declare("model_file", model_file, VIGOR_DEFAULT_MODEL_FILE, "CAD model of the part (.obj, .cao or .stl)");
+  p.declare("model_file", model_file, VIGOR_DEFAULT_MODEL_FILE,
+            "CAD model of the part (.obj, .cao or .stl)");
   p.declare("camera_info_file", camera_info_file, "",
             "camera_info YAML of the simulated camera; empty: 640 x 480, f = 800 px, centre "
             "(319.5, 239.5), no distortion");

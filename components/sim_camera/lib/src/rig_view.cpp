@@ -22,7 +22,8 @@ namespace vigor::sim_camera {
 void RigViewConfig::declare(runtime::Parameters& p) {
   cell.declare(p);
   rig.declare(p);
-  p.declare("model_file", model_file, VIGOR_DEFAULT_RIG_MODEL_FILE, "CAD model of the part (.obj, .cao or .stl)");
+  p.declare("model_file", model_file, VIGOR_DEFAULT_RIG_MODEL_FILE,
+            "CAD model of the part (.obj, .cao or .stl)");
   p.declare("patches_file", patches_file, VIGOR_DEFAULT_PATCHES_FILE,
             "the effector's control patches (positions in the flange frame, radius, normal)");
   p.declare("targets_file", targets_file, VIGOR_DEFAULT_TARGETS_FILE,
