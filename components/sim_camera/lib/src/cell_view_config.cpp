@@ -14,7 +14,8 @@ void CellViewConfig::declare(runtime::Parameters& p) {
   using runtime::Range;
   cell.declare(p);
 
-  p.declare("model_file", model_file, VIGOR_DEFAULT_MODEL_FILE, "CAD model of the part (OBJ)");
+  p.declare("model_file", model_file, VIGOR_DEFAULT_MODEL_FILE,
+            "CAD model of the part (.obj, .cao or .stl)");
   p.declare("camera_info_file", camera_info_file, "",
             "camera file of the simulated camera (ROS camera_info YAML or OpenCV calibration file, "
             "docs/deployment.md); empty: 640 x 480, f = 800 px, centre "
