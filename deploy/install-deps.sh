@@ -22,8 +22,10 @@ PACKAGES=(
 # Opt-in: ViSP's model-based tracker for the tracker_vs_visp benchmark only (~38 MB with its
 # dependencies). Debian's libvisp-mbt-dev has no VISPConfig.cmake; tests/experiments/visp finds
 # the headers and libraries directly (libvisp-dev would add the config and ~125 MB more).
+# With it ViSP's reference data (visp-images-data, ~225 MB): tracker_real_video and
+# tracker_groundtruth run on its sequences.
 if [ "${VIGOR_WITH_VISP:-0}" = 1 ]; then
-  PACKAGES+=(libvisp-mbt-dev)
+  PACKAGES+=(libvisp-mbt-dev visp-images-data)
 fi
 
 missing=()

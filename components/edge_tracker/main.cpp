@@ -1,22 +1,23 @@
 // edge_tracker: camera images in, TrackedPose (E = camera <- object) out, every frame
-// (paper §2.3). The tracking itself is vigor::edge_tracker::EdgeTracker; this file wires it to topics.
+// (paper §2.3). The tracking itself is vigor::edge_tracker::EdgeTracker; this file wires it to
+// topics.
 #include <spdlog/spdlog.h>
 
 #include <mutex>
 #include <optional>
 
-#include "vigor/msg_convert/convert.hpp"
-#include "vigor/runtime/component.hpp"
-#include "vigor/runtime/publisher.hpp"
-#include "vigor/runtime/subscriber.hpp"
-#include "vigor/runtime/time.hpp"
-#include "vigor/scene/model.hpp"
 #include "vigor/edge_tracker/bsp_visibility.hpp"
 #include "vigor/edge_tracker/edge_tracker.hpp"
 #include "vigor/edge_tracker/joint_motion.hpp"
 #include "vigor/edge_tracker/tracker_parameters.hpp"
 #include "vigor/geometry/se3.hpp"
 #include "vigor/kinematics/rx90.hpp"
+#include "vigor/msg_convert/convert.hpp"
+#include "vigor/runtime/component.hpp"
+#include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/subscriber.hpp"
+#include "vigor/runtime/time.hpp"
+#include "vigor/scene/model.hpp"
 
 namespace vigor::edge_tracker {
 namespace {
@@ -61,9 +62,12 @@ struct EdgeTrackerComponentConfig {
 
 msg::TrackingStatus to_msg(TrackStatus s) {
   switch (s) {
-    case TrackStatus::kTracking: return msg::TRACKING_OK;
-    case TrackStatus::kLost: return msg::TRACKING_LOST;
-    case TrackStatus::kInitialising: return msg::TRACKING_INITIALISING;
+    case TrackStatus::kTracking:
+      return msg::TRACKING_OK;
+    case TrackStatus::kLost:
+      return msg::TRACKING_LOST;
+    case TrackStatus::kInitialising:
+      return msg::TRACKING_INITIALISING;
   }
   return msg::TRACKING_LOST;
 }
@@ -106,14 +110,16 @@ class EdgeTrackerComponent {
       frame_sub_ = std::make_unique<runtime::Subscriber<msg::ImageFrame>>(
           ctx.participant(), base + "frame", runtime::QosKind::kImageFrame,
           [this](const msg::ImageFrame& m, const runtime::SampleMeta& meta) {
-            on_image(m.stamp_ns(), m.seq(), [&] { return msg_convert::view_of(m); }, meta);
+            on_image(
+                m.stamp_ns(), m.seq(), [&] { return msg_convert::view_of(m); }, meta);
           });
     } else {
       image_sub_ = std::make_unique<runtime::Subscriber<msg::Image>>(
           ctx.participant(), base + "image", runtime::QosKind::kImage,
           [this](const msg::Image& m, const runtime::SampleMeta& meta) {
-            on_image(m.header().stamp_ns(), m.header().seq(), [&] { return msg_convert::view_of(m); },
-                     meta);
+            on_image(
+                m.header().stamp_ns(), m.header().seq(), [&] { return msg_convert::view_of(m); },
+                meta);
           });
     }
     command_sub_ = std::make_unique<runtime::Subscriber<msg::OperatorCommand>>(
@@ -158,7 +164,8 @@ class EdgeTrackerComponent {
   void on_joints(const msg::JointState& m) {
     if (m.position().size() < kinematics::kJointCount ||
         m.velocity().size() < kinematics::kJointCount) {
-      if (!joints_refused_++) spdlog::warn("{}: fewer than 6 joints: ignored", config_.joint_state_topic);
+      if (!joints_refused_++)
+        spdlog::warn("{}: fewer than 6 joints: ignored", config_.joint_state_topic);
       return;
     }
     kinematics::JointVector q, qdot;
@@ -173,7 +180,8 @@ class EdgeTrackerComponent {
       turntable_ = table;
     }
     if (!joint_motion_->observe(m.header().stamp_ns(), q, qdot) && !joints_refused_++) {
-      spdlog::warn("{}: a non-finite or out-of-order joint state: ignored", config_.joint_state_topic);
+      spdlog::warn("{}: a non-finite or out-of-order joint state: ignored",
+                   config_.joint_state_topic);
     }
   }
 

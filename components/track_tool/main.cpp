@@ -5,11 +5,14 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
-
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
+#include <vigor/edge_tracker/tracker_parameters.hpp>
 #include <vigor/geometry/camera_model.hpp>
 #include <vigor/runtime/parameters.hpp>
 #include <vigor/scene/model.hpp>
@@ -17,9 +20,6 @@
 #include <vigor/track_tool/overlay.hpp>
 #include <vigor/track_tool/pose_argument.hpp>
 #include <vigor/track_tool/pose_csv.hpp>
-#include <vigor/edge_tracker/bsp_visibility.hpp>
-#include <vigor/edge_tracker/edge_tracker.hpp>
-#include <vigor/edge_tracker/tracker_parameters.hpp>
 
 namespace fs = std::filesystem;
 using namespace vigor;
@@ -32,6 +32,7 @@ struct Options {
   std::string model, camera, images, out, overlay, params_file, log_level = "warn";
   std::vector<std::string> init_pose, overrides;
   int progress_every = 50;
+  double rate_hz = 25;
 };
 
 // Everything that is checked before the first frame: a problem here is bad input (exit 2).
@@ -69,8 +70,8 @@ Setup prepare(const Options& options) {
     std::error_code ec;
     fs::create_directories(options.overlay, ec);
     if (!fs::is_directory(options.overlay)) {
-      throw std::runtime_error(options.overlay + ": cannot create the overlay folder: " +
-                               ec.message());
+      throw std::runtime_error(options.overlay +
+                               ": cannot create the overlay folder: " + ec.message());
     }
   }
   return setup;
@@ -110,7 +111,11 @@ int run(const Options& options) {
       row.reason = problem;
       spdlog::warn("{}", problem);
     } else {
-      const edge_tracker::TrackResult result = tracker.track(*gray);
+      // Frames stamped at the folder's rate: the tracker extrapolates the camera's motion.
+      std::optional<int64_t> stamp;
+      if (options.rate_hz > 0)
+        stamp = static_cast<int64_t>(std::llround(i * 1e9 / options.rate_hz));
+      const edge_tracker::TrackResult result = tracker.track(*gray, stamp);
       row.status = edge_tracker::to_string(result.status);
       row.camera_from_object = result.camera_from_object;
       row.residual_px = result.residual_px;
@@ -183,12 +188,16 @@ int main(int argc, char** argv) {
   app.add_option("--set", options.overrides,
                  "Override a tracker parameter, e.g. --set tracker.sampling.spacing_px=8 "
                  "(repeatable)");
+  app.add_option("--rate-hz", options.rate_hz,
+                 "Frame rate of the images (s between frames: 1/rate): the tracker predicts the "
+                 "camera's motion at constant velocity from it (0: no prediction)")
+      ->check(CLI::Range(0.0, 10000.0))
+      ->capture_default_str();
   app.add_option("--progress-every", options.progress_every,
                  "Print a progress line to stderr every N frames (0: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--log-level", options.log_level,
-                 "trace, debug, info, warn, error, critical, off")
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error, critical, off")
       ->capture_default_str();
   try {
     app.parse(argc, argv);

@@ -24,7 +24,8 @@ target_link_libraries(vigor_cell_loop PUBLIC vigor_robot_sim vigor_robot_gateway
 # Every exp_*.cpp registers its experiments itself (experiment_registry.hpp).
 file(GLOB experiment_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exp_*.cpp)
 vigor_add_executable(vigor_experiment
-  SOURCES experiment_main.cpp fixed_stereo_world.cpp ${experiment_sources}
+  SOURCES experiment_main.cpp fixed_stereo_world.cpp visp_data.cpp tracker_runs.cpp
+          ${experiment_sources}
   DEPS vigor_experiment_scenes vigor_edge_tracker vigor_scene vigor_geometry CLI11::CLI11
        nlohmann_json::nlohmann_json spdlog::spdlog ${OpenCV_LIBS} vigor_visp_tracker)
 

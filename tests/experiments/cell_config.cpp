@@ -123,6 +123,10 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
     p.declare("model_file", c.tracker_model_file, "", "CAD model");
     p.declare("camera_info_file", camera_info_file, "", "camera_info YAML");
     p.declare("initial_pose", initial_pose, {}, "start pose tx ty tz rx ry rz");
+    std::string joint_state_topic;
+    std::vector<double> mount;
+    p.declare("joint_state_topic", joint_state_topic, "", "motion prediction from the joints");
+    p.declare("calibration.camera_from_flange", mount, {}, "hand-eye mount tx ty tz rx ry rz");
     edge_tracker::declare_tracker_parameters(p, c.tracker);
     apply(p, parameter_arguments_of(file, "edge_tracker"),
           {"camera_id", "image_source", "pose_topic", "command_topic"}, where("edge_tracker"));
@@ -132,6 +136,15 @@ CellLoopConfig load_cell_config(const std::string& launch_file) {
       throw ConfigError(where("edge_tracker") + ": camera_info_file: required");
     }
     c.tracker_intrinsics = geometry::load_camera_info_yaml(camera_info_file);
+    if (!joint_state_topic.empty()) {
+      if (mount.size() != 6) {
+        throw ConfigError(where("edge_tracker") +
+                          ": calibration.camera_from_flange: 6 numbers required with "
+                          "joint_state_topic");
+      }
+      c.tracker_camera_from_flange = geometry::from_translation_rotvec(
+          {mount[0], mount[1], mount[2]}, {mount[3], mount[4], mount[5]});
+    }
     if (!initial_pose.empty()) {
       if (initial_pose.size() != 6) {
         throw ConfigError(where("edge_tracker") + ": initial_pose: expected 6 numbers or none");

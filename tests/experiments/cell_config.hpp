@@ -34,6 +34,8 @@ struct CellLoopConfig {
   std::string tracker_model_file;
   geometry::CameraIntrinsics tracker_intrinsics;  // what the tracker is given (may be off)
   std::optional<Eigen::Isometry3d> tracker_initial_pose;
+  // With the cell's joint_state_topic: the tracker predicts from the joints (JointMotion).
+  std::optional<Eigen::Isometry3d> tracker_camera_from_flange;
   pose_servo::PoseServoGains gains;
   // Not a parameter of any process: the simulated time from a frame's publication to the servo's
   // screw reaching the gateway (tracking step ~2.5 ms CPU, DDS hops; docs/results.md).

@@ -58,6 +58,11 @@ CellLoop::CellLoop(const CellLoopConfig& config)
       now_ns_(kStartNs),
       next_exposure_ns_(kStartNs + frame_ns_) {
   if (config.tracker_initial_pose) tracker_.initialise(*config.tracker_initial_pose);
+  if (config.tracker_camera_from_flange) {
+    joint_motion_.emplace(arm_, *config.tracker_camera_from_flange);
+    tracker_.set_motion_source(
+        [this](int64_t from, int64_t to) { return joint_motion_->camera_motion(from, to); });
+  }
   clock_.set(std::chrono::nanoseconds(now_ns_));
   gateway_.on_connected(static_cast<uint32_t>(cycle_ns_));
 }
@@ -72,11 +77,11 @@ Eigen::Isometry3d CellLoop::base_from_camera() const {
   return cell_.base_from_camera(arm_, arm_sim_.position());
 }
 
-bool CellLoop::teach() {
+std::string CellLoop::teach() {
   const pose_servo::TeachOutcome taught = teach_window_.teach();
-  if (!taught.target) return false;
+  if (!taught.target) return taught.refusal;
   target_ = *taught.target;
-  return true;
+  return "";
 }
 
 void CellLoop::expose(int64_t t_ns) {
@@ -146,6 +151,13 @@ void CellLoop::controller_cycle() {
   s.position = to_array(arm_sim_.measured_position());
   s.velocity = to_array(arm_sim_.velocity());
   s.turntable_angle = turntable_.angle();
+  // The joint state the gateway publishes, as the tracker hears it (a turning table moves the
+  // part, which the arm's motion does not describe: edge_tracker drops the history then).
+  if (joint_motion_) {
+    if (turntable_.angle() != last_turntable_angle_) joint_motion_->clear();
+    last_turntable_angle_ = turntable_.angle();
+    joint_motion_->observe(now_ns_, to_joints(s.position), to_joints(s.velocity));
+  }
   answer_ = gateway_.on_state(++state_sequence_, s);
 }
 

@@ -21,8 +21,10 @@
 #include <deque>
 #include <functional>
 #include <optional>
+#include <string>
 
 #include "cell_config.hpp"
+#include "vigor/edge_tracker/joint_motion.hpp"
 #include "vigor/robot_gateway/clock.hpp"
 #include "vigor/robot_gateway/gateway_core.hpp"
 #include "vigor/robot_sim/arm_simulator.hpp"
@@ -32,6 +34,7 @@
 #include "vigor/pose_servo/teach_window.hpp"
 #include "vigor/sim_camera/eye_in_hand_view.hpp"
 #include "vigor/edge_tracker/edge_tracker.hpp"
+#include "vigor/edge_tracker/joint_motion.hpp"
 
 namespace vigor::experiments {
 
@@ -50,8 +53,8 @@ class CellLoop {
   robot_gateway::GatewayCore& gateway() { return gateway_; }
   void request_turntable(double angle) { turntable_.request(angle); }
   // TEACH as pose_servo: the mean of the recent TRACKING poses (teach_window.hpp) becomes the
-  // target; false (nothing changed) if the window refuses.
-  bool teach();
+  // target; the window's refusal (nothing changed) otherwise, empty when taught.
+  std::string teach();
 
   // What the cell reports.
   bool tracking() const { return tracking_; }
@@ -95,6 +98,8 @@ class CellLoop {
   robot_gateway::GatewayCore gateway_;
   sim_camera::EyeInHandView view_;
   edge_tracker::EdgeTracker tracker_;
+  std::optional<edge_tracker::JointMotion> joint_motion_;  // as edge_tracker's joint_state_topic
+  double last_turntable_angle_ = 0;
 
   const int64_t cycle_ns_, frame_ns_, frame_to_servo_ns_, command_latency_ns_;
   int64_t now_ns_ = 0;  // the last cycle's time

@@ -36,7 +36,9 @@ void settle_and_teach(CellLoop& cell, double settle_s) {
   require(cell, "edge_tracker TRACKING", 30, [&] { return cell.tracking(); });
   cell.run_for(settle_s);
   if (!cell.tracking()) throw std::runtime_error("the tracker lost the part while settling");
-  if (!cell.teach()) throw std::runtime_error("TEACH refused: no TRACKING pose");
+  if (const std::string refusal = cell.teach(); !refusal.empty()) {
+    throw std::runtime_error("TEACH refused: " + refusal);
+  }
 }
 
 void move_to(CellLoop& cell, const JointVector& q) {

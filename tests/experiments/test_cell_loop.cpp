@@ -27,8 +27,10 @@ TEST(CellConfig, ReadsTheCellFilesParameters) {
   EXPECT_DOUBLE_EQ(c.gateway.move_speed_fraction, 0.01);
   EXPECT_DOUBLE_EQ(c.camera_rate_hz, 25);
   EXPECT_DOUBLE_EQ(c.camera_latency_ms, 20);
-  EXPECT_DOUBLE_EQ(c.gains.max_angular_rad_s, 0.15);
-  EXPECT_DOUBLE_EQ(c.gains.max_linear_m_s, 0.05);
+  EXPECT_DOUBLE_EQ(c.gains.max_angular_rad_s, 0.35);
+  EXPECT_DOUBLE_EQ(c.gains.max_linear_m_s, 0.1);
+  ASSERT_TRUE(c.tracker_camera_from_flange.has_value());  // prediction from the joints
+  EXPECT_NEAR(c.tracker_camera_from_flange->translation().y(), 0.08, 1e-12);
   EXPECT_DOUBLE_EQ(c.tracker_intrinsics.fx, 800);
   ASSERT_TRUE(c.tracker_initial_pose.has_value());
   EXPECT_NEAR(c.tracker_initial_pose->translation().z(), 0.36464, 1e-9);

@@ -4,11 +4,11 @@
 
 #include <cstdlib>
 #include <numbers>
+#include <vigor/edge_tracker/bsp_visibility.hpp>
+#include <vigor/edge_tracker/edge_tracker.hpp>
 #include <vigor/geometry/se3.hpp>
 #include <vigor/scene/model.hpp>
 #include <vigor/scene/renderer.hpp>
-#include <vigor/edge_tracker/bsp_visibility.hpp>
-#include <vigor/edge_tracker/edge_tracker.hpp>
 
 #include "scene_views.hpp"
 
@@ -144,11 +144,18 @@ TEST_F(TrackingScene, StaticJitterIsSmall) {
   EXPECT_LT(bias.deg, 0.05);
 }
 
+// An occluder arriving while TRACKING (a welder's arm, a hose) costs nodes, not the track.
 TEST_F(TrackingScene, SurvivesPartialOcclusion) {
   const CameraModel camera{CameraIntrinsics{}};
   scene::RenderOptions options;
   options.occlusion.fraction = 0.15;
-  const TrackResult r = run(camera, options, offset(truth_, 3.0, 1.0, 1), 6);
+  scene::SceneRenderer clear(model_, camera), occluded(model_, camera, options);
+  EdgeTracker tracker(std::make_shared<BspVisibility>(model_), camera);
+  tracker.initialise(offset(truth_, 3.0, 1.0, 1));
+  for (int i = 0; i < 4; ++i) tracker.track(clear.render(truth_).image);
+  ASSERT_EQ(tracker.status(), TrackStatus::kTracking);
+  TrackResult r;
+  for (int i = 0; i < 4; ++i) r = tracker.track(occluded.render(truth_).image);
   ASSERT_EQ(r.status, TrackStatus::kTracking) << r.reason;
   const PoseError e = pose_error(r.camera_from_object, truth_);
   std::printf(
@@ -157,6 +164,28 @@ TEST_F(TrackingScene, SurvivesPartialOcclusion) {
       e.mm, e.deg, r.nodes_matched, r.nodes_sampled);
   EXPECT_LT(e.mm, 0.1);
   EXPECT_LT(e.deg, 0.05);
+}
+
+// Started with a third of the contour hidden, the pose cannot show enough of itself to be
+// trusted: the tracker stays INITIALISING and says why, and takes it once the view clears.
+TEST_F(TrackingScene, AStartUnderHeavyOcclusionWaitsForTheViewToClear) {
+  const CameraModel camera{CameraIntrinsics{}};
+  scene::RenderOptions options;
+  options.occlusion.fraction = 0.15;
+  scene::SceneRenderer clear(model_, camera), occluded(model_, camera, options);
+  EdgeTracker tracker(std::make_shared<BspVisibility>(model_), camera);
+  tracker.initialise(offset(truth_, 3.0, 1.0, 1));
+  TrackResult r;
+  for (int i = 0; i < 6; ++i) {
+    r = tracker.track(occluded.render(truth_).image);
+    ASSERT_NE(r.status, TrackStatus::kTracking) << "frame " << i;
+  }
+  EXPECT_EQ(r.status, TrackStatus::kInitialising) << r.reason;
+  EXPECT_NE(r.reason.find("visible contour"), std::string::npos) << r.reason;
+  EXPECT_LT(r.verification.contour_explained, tracker.config().verification.min_contour_explained);
+  for (int i = 0; i < 4; ++i) r = tracker.track(clear.render(truth_).image);
+  EXPECT_EQ(r.status, TrackStatus::kTracking) << r.reason;
+  EXPECT_LT(pose_error(r.camera_from_object, truth_).mm, 0.1);
 }
 
 TEST_F(TrackingScene, BlankImageIsLost) {

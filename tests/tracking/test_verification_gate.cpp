@@ -69,8 +69,9 @@ class VerificationGate : public ::testing::Test {
 
 // The box with another, darker box beside it (a neighbouring part, a fixture), and starts 10-40
 // mm and 5-30 deg off: from some, the fit settles with part of the model on the other box's
-// edges, a wrong pose whose matched edges fit well (TrackQuality passes it). Such poses explain
-// 0.3-0.6 of the visible contour; right ones 0.99.
+// edges, a wrong pose whose matched edges fit well (TrackQuality passes it). Such poses explained
+// 0.32-0.72 of the visible contour with 0.28-0.63 of the nodes on aligned gradients; right ones
+// 0.99 and 1.0.
 TEST_F(VerificationGate, AWrongStartNearADistractorNeverReachesTracking) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);

@@ -34,7 +34,9 @@ endif()
 
 if(NOT VISP_FOUND)
   message(STATUS "ViSP (libvisp-mbt-dev) not found: tracker_vs_visp is built without it")
+  # The settings struct (visp_edge_tracker.hpp, no ViSP type) is still what the data files set.
   add_library(vigor_visp_tracker INTERFACE)
+  target_include_directories(vigor_visp_tracker INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
   return()
 endif()
 message(STATUS "ViSP found: tracker_vs_visp compares with vpMbGenericTracker")

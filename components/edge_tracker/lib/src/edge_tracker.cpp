@@ -77,8 +77,10 @@ EdgeTracker::EdgeTracker(std::shared_ptr<const VisibilitySource> visibility,
       camera_(std::move(camera)),
       config_(config),
       sampler_(with_room_for_search(config.sampling, config.search)),
-      initial_sampler_(keeping_close_pairs(with_room_for_search(
-          config.sampling, with_range(config.search, config.initialisation.range_px)))),
+      // The border margin of the tracking search, not of the wide one: nodes near the border
+      // matter (without them the cell's view converged 0.3 deg off, then drifted back once
+      // TRACKING); a wide search line leaving the image reads the replicated border, no edge.
+      initial_sampler_(keeping_close_pairs(with_room_for_search(config.sampling, config.search))),
       search_(config.search),
       refine_search_(with_range(config.search, config.refine_range_px)),
       initial_search_(with_range(config.search, config.initialisation.range_px)),
@@ -212,9 +214,12 @@ EdgeTracker::FrameFit EdgeTracker::fit(const cv::Mat& gray, const Eigen::Isometr
   FrameFit f;
   for (int pass = 0; pass < passes; ++pass) {
     const Eigen::Isometry3d from = pass == 0 ? start : f.solution.camera_from_object;
-    // The narrow search only after a pass that converged (else the model may still be off).
-    measure(gray, from, camera, pass > 0 && f.solution.converged ? refine_search_ : search,
-            pass == 0 || !config_.visibility_once_per_frame);
+    // `search` (wide after a start) for the first pass only: a wide search also finds other
+    // edges, which bias the fit once it is near (seen: 0.34 deg of drift after TRACKING). The
+    // narrow search only after a pass that converged (else the model may still be off).
+    const EdgeSearch& this_search =
+        pass == 0 ? search : (f.solution.converged ? refine_search_ : search_);
+    measure(gray, from, camera, this_search, pass == 0 || !config_.visibility_once_per_frame);
     if (pass == 0) f.spacing_px = last_spacing_px_;
     // The prior is the estimate before this image in every pass: the image counts once.
     f.solution = solver.solve(measurements_, from, camera,
@@ -276,7 +281,7 @@ TrackResult EdgeTracker::initialising_frame(const cv::Mat& gray,
   int best_index = 0;
   for (size_t i = 0; i < starts.size(); ++i) {
     geometry::CameraModel camera = camera_;
-    FrameFit f = fit(gray, starts[i], camera, pose_only_solver_, initial_search_,
+    FrameFit f = fit(gray, starts[i], camera, pose_only_solver_, fresh ? initial_search_ : search_,
                      config_.initialisation.passes, false);
     const QualityReport q = quality_.assess(gray, measurements_, f.solution, starts[i], camera);
     Verification v;

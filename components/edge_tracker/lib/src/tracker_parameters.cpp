@@ -75,8 +75,8 @@ void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
             d.quality.max_projection_angle_deg, "mean gradient/normal angle above this: LOST (deg)",
             {1.0, 90.0});
 
-  p.declare(key("initialisation.range_px"), c.initialisation.range_px,
-            d.initialisation.range_px, "search range while INITIALISING (px)", {1.0, 100.0});
+  p.declare(key("initialisation.range_px"), c.initialisation.range_px, d.initialisation.range_px,
+            "search range while INITIALISING (px)", {1.0, 100.0});
   p.declare(key("initialisation.passes"), c.initialisation.passes, d.initialisation.passes,
             "sample + search + solve passes per INITIALISING image", {1.0, 20.0});
   p.declare(key("initialisation.hypotheses"), c.initialisation.hypotheses,
@@ -98,8 +98,7 @@ void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
   p.declare(key("verification.agreement_angle_deg"), c.verification.agreement_angle_deg,
             d.verification.agreement_angle_deg, "gradient within this of the normal: aligned (deg)",
             {1.0, 89.0});
-  p.declare(key("verification.max_jump_px"), c.verification.max_jump_px,
-            d.verification.max_jump_px,
+  p.declare(key("verification.max_jump_px"), c.verification.max_jump_px, d.verification.max_jump_px,
             "before TRACKING: RMS image motion of the nodes beyond the predicted motion between "
             "consecutive images (px)",
             {0.01, 100.0});

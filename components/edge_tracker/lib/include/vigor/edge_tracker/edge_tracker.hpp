@@ -53,10 +53,10 @@ using MotionSource =
     std::function<std::optional<Eigen::Isometry3d>(int64_t from_ns, int64_t to_ns)>;
 
 // How INITIALISING frames search. The start given to initialise(), or the last good pose after
-// LOST, may be off by more than a frame's motion: the search is wider, the fit gets more
-// passes, and the first frame after each (re)start tries `hypotheses` starts: the start itself,
-// then moved in the image by +-range_px along x and along y, then turned by +-roll_deg about the
-// line of sight through the visible model.
+// LOST, may be off by more than a frame's motion: the first frame after each (re)start searches
+// its first pass over +-range_px and tries `hypotheses` starts: the start itself, then moved in
+// the image by +-range_px along x and along y, then turned by +-roll_deg about the line of sight
+// through the visible model; every INITIALISING frame gets `passes` passes.
 struct InitialisationConfig {
   int range_px = 24;
   int passes = 4;

@@ -22,8 +22,11 @@
 namespace vigor::edge_tracker {
 
 struct VerificationConfig {
-  // Right poses explain 0.99 of a clean box's contour; wrong poses that a distractor nearby let
-  // pass TrackQuality explained 0.31-0.60 (tests/tracking/test_verification_gate.cpp).
+  // Right poses explain 0.99 of a clean box's contour, with every node on an aligned gradient;
+  // wrong poses that a distractor nearby let pass TrackQuality explained 0.32-0.72 with 0.28-0.63
+  // aligned (tests/tracking/test_verification_gate.cpp). The price: a start with more than a
+  // quarter of the contour hidden (15 % of the view occluded hid 34 %) stays INITIALISING until
+  // the view clears; an occluder arriving while TRACKING is not gated.
   double min_contour_explained = 0.75;  // inlier nodes / nodes on the visible model edges
   double min_gradient_agreement = 0.7;  // nodes on an aligned image gradient / all nodes
   double agreement_angle_deg = 20;      // gradient within this of the edge normal: aligned
