@@ -31,7 +31,10 @@ double image_distance(const scene::Model& model, const geometry::CameraModel& ca
                       const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   double sum = 0;
   int n = 0;
-  for (const Eigen::Vector3d& v : model.vertices) {
+  // The ends of the model's edges: a file's points that no face uses (a ViSP cylinder's axis)
+  // are not the object.
+  for (const scene::Edge& e : model.edges) {
+    const Eigen::Vector3d& v = model.vertices[e.a];
     Eigen::Vector2d pa, pb;
     if (!camera.project(a * v, pa) || !camera.project(b * v, pb)) continue;
     sum += (pa - pb).squaredNorm();
@@ -118,7 +121,7 @@ nlohmann::json summarise(const VispSequence& sequence, const std::string& start,
   if (runs.empty()) throw std::logic_error("summarise: no run");
   const geometry::CameraModel camera(sequence.camera);
   int frames = 0, lost = 0, usable = 0, reinitialised = 0;
-  double ms = 0, sum_mm = 0, max_mm = 0, max_deg = 0;
+  double ms = 0, sum_mm = 0, max_mm = 0, max_deg = 0, usable_max_mm = 0, usable_max_deg = 0;
   int counted = 0;
   std::vector<double> unexplained_px, vs_reference_mm, vs_reference_deg;
   for (const SequenceRun& run : runs) {
@@ -135,6 +138,10 @@ nlohmann::json summarise(const VispSequence& sequence, const std::string& start,
         sum_mm += e.mm;
         max_mm = std::max(max_mm, e.mm);
         max_deg = std::max(max_deg, e.deg);
+        if (f.usable) {
+          usable_max_mm = std::max(usable_max_mm, e.mm);
+          usable_max_deg = std::max(usable_max_deg, e.deg);
+        }
         ++counted;
       }
       // Consistency: the pose against the constant-velocity extrapolation of the two before it.
@@ -168,6 +175,9 @@ nlohmann::json summarise(const VispSequence& sequence, const std::string& start,
     j["mean_translation_mm"] = counted ? sum_mm / counted : 0;
     j["max_translation_mm"] = max_mm;
     j["max_rotation_deg"] = max_deg;
+    // Over the frames the tracker vouched for (ours: TRACKING) only.
+    j["usable_max_translation_mm"] = usable_max_mm;
+    j["usable_max_rotation_deg"] = usable_max_deg;
   }
   if (reference && !vs_reference_mm.empty()) {
     j["vs_" + reference->tracker + "_frames"] = vs_reference_mm.size();

@@ -4,9 +4,9 @@
 #include <array>
 #include <random>
 
-#include "vigor/geometry/se3.hpp"
 #include "vigor/edge_tracker/node_sampler.hpp"
 #include "vigor/edge_tracker/pose_solver.hpp"
+#include "vigor/geometry/se3.hpp"
 
 namespace vigor::edge_tracker {
 namespace {
@@ -121,7 +121,8 @@ TEST(PoseSolver, IrlsRejectsThirtyPercentOutliers) {
   std::bernoulli_distribution sign(0.5);
   std::normal_distribution<double> noise(0, 0.1);
   const Eigen::Isometry3d start = perturbed(2.0, 1.0, 4);
-  auto measurements = perfect_measurements(NodeSampler().sample(box_edges(), start, camera), camera);
+  auto measurements =
+      perfect_measurements(NodeSampler().sample(box_edges(), start, camera), camera);
   int outliers = 0;
   for (size_t i = 0; i < measurements.size(); ++i) {
     auto& m = measurements[i];
@@ -155,7 +156,8 @@ TEST(PoseSolver, ChoosesTheHypothesisNearestThePrediction) {
   const CameraModel camera(CameraIntrinsics{});
   // Close enough that the true edge is the nearest of each node's hypotheses at the start.
   const Eigen::Isometry3d start = perturbed(0.3, 0.1, 5);
-  auto measurements = perfect_measurements(NodeSampler().sample(box_edges(), start, camera), camera);
+  auto measurements =
+      perfect_measurements(NodeSampler().sample(box_edges(), start, camera), camera);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> clutter(4.0, 9.0);
   for (auto& m : measurements) {  // a stronger distractor on one side of every node
@@ -268,7 +270,8 @@ TEST(PoseSolver, SumsItsTermsSoTheSameEdgesTwiceHalveTheCovariance) {
   ASSERT_TRUE(one.valid) << one.failure;
 
   // solve() is one edge term through the general entry.
-  const RobustWeighting weighting{solver.config().min_sigma_px, solver.config().tukey_c};
+  const RobustWeighting weighting{solver.config().min_sigma_px, solver.config().tukey_c,
+                                  solver.config().initial_min_sigma_px};
   EdgeTerm<6> edges(measurements, weighting);
   const std::array<MeasurementTerm<6>*, 1> single = {&edges};
   const PoseSolution direct = solver.solve_terms<6>(single, start, camera);

@@ -1,5 +1,6 @@
 #include "vigor/edge_tracker/edge_term.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vigor/edge_tracker/motion_field.hpp>
 #include <vigor/edge_tracker/robust_weights.hpp>
@@ -64,7 +65,9 @@ bool EdgeTerm<N>::linearise(const Eigen::Isometry3d& camera_from_object,
               " nodes with an edge found (need more than " + std::to_string(N) + ")";
     return false;
   }
-  sigma_px_ = robust_sigma_in_place(active_, weighting_.min_sigma_px);
+  const double floor = std::max(weighting_.min_sigma_px, weighting_.initial_min_sigma_px *
+                                                             std::ldexp(1.0, -linearisations_++));
+  sigma_px_ = robust_sigma_in_place(active_, floor);
   const double c = weighting_.tukey_c * sigma_px_;
   for (size_t i = 0; i < measurements_.size(); ++i) {
     weights_[i] = chosen_[i] < 0 ? 0.0 : tukey_weight(residuals_[i], c);

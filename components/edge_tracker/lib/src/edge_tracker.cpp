@@ -150,11 +150,10 @@ std::optional<std::string> EdgeTracker::image_problem(const cv::Mat& gray) const
 }
 
 void EdgeTracker::measure(const cv::Mat& gray, const Eigen::Isometry3d& pose,
-                          const geometry::CameraModel& camera, const EdgeSearch& search,
-                          bool new_visibility) {
+                          const geometry::CameraModel& camera, const NodeSampler& sampler,
+                          const EdgeSearch& search, bool new_visibility) {
   if (new_visibility) segments_ = visibility_->visible_segments(pose, camera);
-  last_spacing_px_ = (status_ == TrackStatus::kTracking ? sampler_ : initial_sampler_)
-                         .sample_into(segments_, pose, camera, nodes_);
+  last_spacing_px_ = sampler.sample_into(segments_, pose, camera, nodes_);
   // Resized, not rebuilt: the hypothesis vectors keep their capacity from frame to frame.
   measurements_.resize(nodes_.size());
   for (size_t i = 0; i < nodes_.size(); ++i) {
@@ -209,17 +208,20 @@ Prediction EdgeTracker::predict(std::optional<int64_t> stamp_ns) {
 
 EdgeTracker::FrameFit EdgeTracker::fit(const cv::Mat& gray, const Eigen::Isometry3d& start,
                                        geometry::CameraModel& camera, const PoseSolver& solver,
-                                       const EdgeSearch& search, int passes,
-                                       bool estimate_intrinsics) {
+                                       bool from_afar, int passes, bool estimate_intrinsics) {
   FrameFit f;
   for (int pass = 0; pass < passes; ++pass) {
     const Eigen::Isometry3d from = pass == 0 ? start : f.solution.camera_from_object;
-    // `search` (wide after a start) for the first pass only: a wide search also finds other
-    // edges, which bias the fit once it is near (seen: 0.34 deg of drift after TRACKING). The
+    // From afar (the first pass after a start): the wide search, and every node, the
+    // unresolvable pairs too: they pull towards the truth from a pose millimetres off. Once
+    // near, both bias the fit (a wide search finds other edges: 0.34 deg of drift after
+    // TRACKING in the cell; the pairs lock on each other's edge: 2.5 mm on ViSP's castle). The
     // narrow search only after a pass that converged (else the model may still be off).
-    const EdgeSearch& this_search =
-        pass == 0 ? search : (f.solution.converged ? refine_search_ : search_);
-    measure(gray, from, camera, this_search, pass == 0 || !config_.visibility_once_per_frame);
+    const bool afar = from_afar && pass == 0;
+    const EdgeSearch& search =
+        afar ? initial_search_ : (pass > 0 && f.solution.converged ? refine_search_ : search_);
+    measure(gray, from, camera, afar ? initial_sampler_ : sampler_, search,
+            pass == 0 || !config_.visibility_once_per_frame);
     if (pass == 0) f.spacing_px = last_spacing_px_;
     // The prior is the estimate before this image in every pass: the image counts once.
     f.solution = solver.solve(measurements_, from, camera,
@@ -281,7 +283,7 @@ TrackResult EdgeTracker::initialising_frame(const cv::Mat& gray,
   int best_index = 0;
   for (size_t i = 0; i < starts.size(); ++i) {
     geometry::CameraModel camera = camera_;
-    FrameFit f = fit(gray, starts[i], camera, pose_only_solver_, fresh ? initial_search_ : search_,
+    FrameFit f = fit(gray, starts[i], camera, pose_only_solver_, fresh,
                      config_.initialisation.passes, false);
     const QualityReport q = quality_.assess(gray, measurements_, f.solution, starts[i], camera);
     Verification v;
@@ -369,7 +371,7 @@ TrackResult EdgeTracker::tracking_frame(const cv::Mat& gray, const Eigen::Isomet
   geometry::CameraModel camera = camera_;
   const bool estimate_intrinsics = config_.solver.estimate_intrinsics;
   FrameFit f = fit(gray, frame_start, camera, estimate_intrinsics ? solver_ : pose_only_solver_,
-                   search_, config_.passes_per_frame, estimate_intrinsics);
+                   false, config_.passes_per_frame, estimate_intrinsics);
   weights_ = f.solution.weights;
 
   const QualityReport q = quality_.assess(gray, measurements_, f.solution, frame_start, camera);

@@ -37,7 +37,8 @@ PoseSolution PoseSolver::solve_edges(const std::vector<Measurement>& measurement
                                      const Eigen::Isometry3d& camera_from_object,
                                      const geometry::CameraModel& camera,
                                      const IntrinsicsPrior& prior) const {
-  EdgeTerm<N> edges(measurements, {config_.min_sigma_px, config_.tukey_c});
+  EdgeTerm<N> edges(measurements,
+                    {config_.min_sigma_px, config_.tukey_c, config_.initial_min_sigma_px});
   PoseSolution out;
   if constexpr (N == 10) {
     IntrinsicsPriorTerm intrinsics_prior(prior);
@@ -68,6 +69,7 @@ PoseSolution PoseSolver::solve_terms(std::span<MeasurementTerm<N>* const> terms,
     return out;
   }
   geometry::CameraModel current_camera = camera;
+  for (MeasurementTerm<N>* term : terms) term->begin_solve();
 
   for (int iteration = 0;; ++iteration) {
     for (MeasurementTerm<N>* term : terms) {
@@ -128,6 +130,11 @@ PoseSolution PoseSolver::solve_terms(std::span<MeasurementTerm<N>* const> terms,
     }
     const double rotation = alpha.template segment<3>(3).norm();
     if (rotation > config_.max_rotation_step_rad) alpha *= config_.max_rotation_step_rad / rotation;
+    // alpha's translation is in the object frame: its length is how far the object moves.
+    const double translation = alpha.template head<3>().norm();
+    const double max_translation =
+        config_.max_translation_step_fraction * out.camera_from_object.translation().norm();
+    if (translation > max_translation) alpha *= max_translation / translation;
     out.camera_from_object =
         out.camera_from_object *
         geometry::se3_exp(geometry::Vector6d(alpha.template head<6>()));  // eq. 12

@@ -45,6 +45,12 @@ void declare_tracker_parameters(runtime::Parameters& p, EdgeTrackerConfig& c,
             "Gauss-Newton iterations per pass", {1.0, 100.0});
   p.declare(key("solver.min_sigma_px"), c.solver.min_sigma_px, d.solver.min_sigma_px,
             "floor of the robust scale (1.4826 MAD) of the residuals (px)", {0.01, 10.0});
+  p.declare(key("solver.initial_min_sigma_px"), c.solver.initial_min_sigma_px,
+            d.solver.initial_min_sigma_px,
+            "floor of the robust scale at a solve's first iteration, halved at each next one "
+            "down to min_sigma_px (px; 0: none): image motion seen along a few edges only still "
+            "counts",
+            {0.0, 20.0});
   p.declare(key("solver.convergence_step"), c.solver.convergence_step, d.solver.convergence_step,
             "Gauss-Newton stops when the update is below this (m, rad)", {1e-12, 1e-3});
   p.declare(key("solver.tukey_c"), c.solver.tukey_c, d.solver.tukey_c,

@@ -9,7 +9,6 @@
 // residuals, floored at min_sigma_px), recomputed at every linearisation (IRLS).
 
 #include <vector>
-
 #include <vigor/edge_tracker/edge_search.hpp>
 #include <vigor/edge_tracker/measurement_term.hpp>
 #include <vigor/edge_tracker/tracking_node.hpp>
@@ -25,6 +24,11 @@ struct Measurement {
 struct RobustWeighting {
   double min_sigma_px;  // floor of the robust scale
   double tukey_c;       // in units of sigma
+  // The floor of the first linearisation, halved at each next one down to min_sigma_px (0: no
+  // annealing). When the image moved along some edges only (a pan: the edges along the motion
+  // show no residual) those edges make the median residual small, and at the plain floor every
+  // node on the moving edges would be an outlier: the motion would go unseen.
+  double initial_min_sigma_px = 0;
 };
 
 template <int N>
@@ -35,6 +39,7 @@ class EdgeTerm final : public MeasurementTerm<N> {
   // `measurements` must outlive the term.
   EdgeTerm(const std::vector<Measurement>& measurements, RobustWeighting weighting);
 
+  void begin_solve() override { linearisations_ = 0; }  // the scale's annealing starts again
   // Fails when N or fewer nodes have a usable hypothesis.
   bool linearise(const Eigen::Isometry3d& camera_from_object, const geometry::CameraModel& camera,
                  std::string& failure) override;
@@ -58,6 +63,7 @@ class EdgeTerm final : public MeasurementTerm<N> {
   std::vector<double> residuals_, weights_;
   std::vector<double> active_;  // residuals of the usable nodes (scratch of the scale)
   double sigma_px_ = 0;
+  int linearisations_ = 0;
 };
 
 extern template class EdgeTerm<6>;

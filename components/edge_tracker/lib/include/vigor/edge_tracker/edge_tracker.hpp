@@ -155,18 +155,18 @@ class EdgeTracker {
   // Fills measurements_: nodes on the visible edges at `pose`, and the 1-D search at each.
   // `segments_` is recomputed at `pose` first if `new_visibility`.
   void measure(const cv::Mat& gray, const Eigen::Isometry3d& pose,
-               const geometry::CameraModel& camera, const EdgeSearch& search, bool new_visibility);
+               const geometry::CameraModel& camera, const NodeSampler& sampler,
+               const EdgeSearch& search, bool new_visibility);
 
   struct FrameFit {
     PoseSolution solution;
     int iterations = 0;
     double spacing_px = 0;
   };
-  // measure + solve, `passes` times from `start` (the first with `search`, later ones narrowed
-  // after a converged pass); `camera` follows on-line intrinsics when estimated.
+  // measure + solve, `passes` times from `start` (`from_afar`: the first pass with the wide
+  // search and every node); `camera` follows on-line intrinsics when estimated.
   FrameFit fit(const cv::Mat& gray, const Eigen::Isometry3d& start, geometry::CameraModel& camera,
-               const PoseSolver& solver, const EdgeSearch& search, int passes,
-               bool estimate_intrinsics);
+               const PoseSolver& solver, bool from_afar, int passes, bool estimate_intrinsics);
   Prediction predict(std::optional<int64_t> stamp_ns);
   TrackResult tracking_frame(const cv::Mat& gray, const Eigen::Isometry3d& frame_start);
   TrackResult initialising_frame(const cv::Mat& gray, const Eigen::Isometry3d& frame_start,
@@ -181,8 +181,8 @@ class EdgeTracker {
   geometry::CameraModel camera_;
   EdgeTrackerConfig config_;
   NodeSampler sampler_;
-  // While INITIALISING, from a pose millimetres off: every node, the unresolvable pairs too
-  // (they pull towards the truth from afar; dropping them slowed the first frames).
+  // The first pass after a (re)start, from a pose millimetres off: every node, the unresolvable
+  // pairs too (they pull towards the truth from afar; dropping them slowed the first frames).
   NodeSampler initial_sampler_;
   EdgeSearch search_;
   EdgeSearch refine_search_;   // passes after the first

@@ -14,7 +14,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
-
 #include <vigor/geometry/camera_model.hpp>
 
 namespace vigor::edge_tracker {
@@ -32,6 +31,9 @@ template <int N>
 class MeasurementTerm {
  public:
   virtual ~MeasurementTerm() = default;
+
+  // Called once at the start of each solve, before the first linearise().
+  virtual void begin_solve() {}
 
   // Residuals, rows and robust weights at the estimate. `camera` is the reference camera, with
   // the estimated intrinsics when N = 10. False, with the reason in `failure`, if the term cannot
