@@ -3,6 +3,7 @@
 // good. Correctness only: no timing figure is checked.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -58,6 +59,25 @@ TEST(ExperimentSmoke, ShortHomographyConvergence) {
     }
   }
   EXPECT_EQ(checked, 8) << run.output;
+}
+
+// tracker_speed_limit: predicting the motion lets the tracker follow a faster camera, and the
+// joints' motion the fastest (deterministic renders: the same speeds on every machine).
+TEST(ExperimentSmoke, PredictionRaisesTheTrackersSpeedLimit) {
+  const ProcessResult run = run_process(bin_dir() + "/vigor_experiment tracker_speed_limit --json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::istringstream lines(run.output);
+  std::string line;
+  std::map<std::string, double> max_rad_s;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    max_rad_s[j.at("prediction")] = j.at("max_rad_s");
+  }
+  ASSERT_EQ(max_rad_s.size(), 3u) << run.output;
+  // The cell's servo clamp (0.35 rad/s) is followed with the default prediction, with margin.
+  EXPECT_GE(max_rad_s["constant_velocity"], 0.7) << run.output;
+  EXPECT_GT(max_rad_s["constant_velocity"], max_rad_s["none"]) << run.output;
+  EXPECT_GT(max_rad_s["joints"], max_rad_s["constant_velocity"]) << run.output;
 }
 
 TEST(ExperimentSmoke, UnknownExperimentIsRefused) {
