@@ -284,7 +284,9 @@ class EdgeTrackerComponent {
       if (last_status_ == TrackStatus::kLost && r.status == TrackStatus::kTracking) {
         spdlog::info("tracking again");
       }
-      h.set(msg::HEALTH_OK, to_string(r.status));
+      // While INITIALISING, why it is not TRACKING yet (the verification's reason).
+      h.set(msg::HEALTH_OK, r.reason.empty() ? std::string(to_string(r.status))
+                                             : std::string(to_string(r.status)) + ": " + r.reason);
     }
     last_status_ = r.status;
   }

@@ -45,9 +45,11 @@ TEST(JointMotion, CameraMotionCarriesAPointFixedInTheBaseBetweenTheTwoCameraFram
   const auto arm = kinematics::rx90_model();
   JointMotion motion(arm, kMount);
   const JointVector q0 = joints(0, -0.88, -1.77, 0, -0.49, 0);
-  const JointVector q1 = joints(0.05, -0.86, -1.75, 0.02, -0.52, 0.04);
-  ASSERT_TRUE(motion.observe(0, q0, JointVector::Zero()));
-  ASSERT_TRUE(motion.observe(40 * kMs, q1, JointVector::Zero()));
+  const JointVector v = joints(1.25, 0.5, 0.5, 0.5, -0.75, 1.0);  // rad/s, for 40 ms
+  const JointVector q1 = q0 + 0.04 * v;
+  ASSERT_TRUE(motion.observe(0, q0, v));
+  ASSERT_TRUE(motion.observe(20 * kMs, q0 + 0.02 * v, v));
+  ASSERT_TRUE(motion.observe(40 * kMs, q1, v));
   const auto m = motion.camera_motion(0, 40 * kMs);
   ASSERT_TRUE(m);
   auto base_from_camera = [&](const JointVector& q) {
@@ -58,8 +60,22 @@ TEST(JointMotion, CameraMotionCarriesAPointFixedInTheBaseBetweenTheTwoCameraFram
   const Eigen::Vector3d seen_now = base_from_camera(q1).inverse() * p_base;
   EXPECT_LT((*m * seen_then - seen_now).norm(), 1e-12);
   EXPECT_TRUE(motion.camera_motion(0, 0)->isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_LT((*motion.camera_motion(40 * kMs, 0) * seen_now - seen_then).norm(), 1e-12) << "back";
   EXPECT_FALSE(motion.camera_motion(-1, 40 * kMs));
   EXPECT_THROW(JointMotion(arm, kMount, {.history_ns = 0}), std::invalid_argument);
+}
+
+// At rest the encoders' noise is not motion: the change comes from the reported velocities.
+TEST(JointMotion, EncoderNoiseAtRestPredictsNoMotion) {
+  JointMotion motion(kinematics::rx90_model(), kMount);
+  const JointVector q0 = joints(0, -0.88, -1.77, 0, -0.49, 0);
+  for (int i = 0; i < 20; ++i) {
+    const JointVector noise = 1e-5 * (i % 2 ? 1.0 : -1.0) * JointVector::Ones();
+    ASSERT_TRUE(motion.observe(i * 4 * kMs, q0 + noise, JointVector::Zero()));
+  }
+  const auto m = motion.camera_motion(10 * kMs, 50 * kMs);
+  ASSERT_TRUE(m);
+  EXPECT_TRUE(m->isApprox(Eigen::Isometry3d::Identity(), 1e-15));
 }
 
 // The camera jumps 45 px to one side and back on alternate frames (a jerky motion the constant

@@ -47,13 +47,51 @@ std::optional<kinematics::JointVector> JointMotion::joints_at(int64_t stamp_ns) 
   return kinematics::JointVector(a.q + s * (b.q - a.q));
 }
 
+std::optional<kinematics::JointVector> JointMotion::joint_change(int64_t from_ns,
+                                                                 int64_t to_ns) const {
+  if (samples_.empty()) return std::nullopt;
+  const int64_t lo = std::min(from_ns, to_ns), hi = std::max(from_ns, to_ns);
+  if (lo < samples_.front().stamp_ns ||
+      hi - samples_.back().stamp_ns > config_.max_extrapolation_ns)
+    return std::nullopt;
+  // Velocity at t: linear between samples, the last one held after the newest.
+  auto velocity_at = [&](int64_t t) -> std::optional<kinematics::JointVector> {
+    if (t >= samples_.back().stamp_ns) return samples_.back().qdot;
+    const auto after = std::upper_bound(samples_.begin(), samples_.end(), t,
+                                        [](int64_t x, const Sample& s) { return x < s.stamp_ns; });
+    const Sample& b = *after;
+    const Sample& a = *(after - 1);
+    if (b.stamp_ns - a.stamp_ns > config_.max_gap_ns) return std::nullopt;
+    const double s = static_cast<double>(t - a.stamp_ns) / (b.stamp_ns - a.stamp_ns);
+    return kinematics::JointVector(a.qdot + s * (b.qdot - a.qdot));
+  };
+  // Trapezoids between lo, every sample stamp inside (lo, hi), and hi.
+  kinematics::JointVector change = kinematics::JointVector::Zero();
+  int64_t t = lo;
+  auto v = velocity_at(t);
+  if (!v) return std::nullopt;
+  auto next = std::upper_bound(samples_.begin(), samples_.end(), lo,
+                               [](int64_t x, const Sample& s) { return x < s.stamp_ns; });
+  while (t < hi) {
+    const int64_t t_next = next != samples_.end() && next->stamp_ns < hi ? next->stamp_ns : hi;
+    const auto v_next = velocity_at(t_next);
+    if (!v_next) return std::nullopt;
+    change += 0.5 * (*v + *v_next) * ((t_next - t) * 1e-9);
+    t = t_next;
+    v = v_next;
+    if (next != samples_.end() && next->stamp_ns <= t) ++next;
+  }
+  return kinematics::JointVector(from_ns <= to_ns ? change : kinematics::JointVector(-change));
+}
+
 std::optional<Eigen::Isometry3d> JointMotion::camera_motion(int64_t from_ns, int64_t to_ns) const {
   const auto q_from = joints_at(from_ns);
-  const auto q_to = joints_at(to_ns);
-  if (!q_from || !q_to) return std::nullopt;
+  const auto change = joint_change(from_ns, to_ns);
+  if (!q_from || !change) return std::nullopt;
+  const kinematics::JointVector q_to = *q_from + *change;
   const Eigen::Isometry3d base_from_camera_from =
       arm_.base_from_flange(*q_from) * flange_from_camera_;
-  const Eigen::Isometry3d base_from_camera_to = arm_.base_from_flange(*q_to) * flange_from_camera_;
+  const Eigen::Isometry3d base_from_camera_to = arm_.base_from_flange(q_to) * flange_from_camera_;
   return base_from_camera_to.inverse() * base_from_camera_from;
 }
 

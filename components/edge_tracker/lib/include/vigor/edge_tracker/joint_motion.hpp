@@ -6,9 +6,13 @@
 // shows it. With C(q) = base_from_flange(q) camera_from_flange^-1 (the hand-eye mount), a part
 // fixed in the base is seen at t1 from the pose it had at t0 as
 //   E(t1) = C(q(t1))^-1 C(q(t0)) E(t0).
-// q(t) comes from the joint-state history: linear between the two samples around t, extrapolated
-// with the last sample's velocity a little beyond it (the image may be stamped after the latest
-// state arrived), never further than `max_extrapolation_ns`.
+// q(t0) comes from the joint-state history (linear between the two samples around t0), and
+// q(t1) = q(t0) + the integral of the reported velocities from t0 to t1 (trapezoids, the last
+// velocity held a little beyond the newest state: the image may be stamped after the latest state
+// arrived, never further than `max_extrapolation_ns`). Differencing measured positions instead
+// carried the encoders' noise into every frame's start at rest (20-60 urad a frame in the
+// simulated cell) and spread the servo's final poses 0.04 mm where they spread 0.01 mm without
+// prediction; the velocities are zero at rest.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <deque>
@@ -37,6 +41,9 @@ class JointMotion {
                const kinematics::JointVector& qdot);
   // Joints at `stamp_ns`, nullopt outside the history (see the header comment).
   std::optional<kinematics::JointVector> joints_at(int64_t stamp_ns) const;
+  // The joints' change from `from_ns` to `to_ns` by the reported velocities, nullopt outside the
+  // history.
+  std::optional<kinematics::JointVector> joint_change(int64_t from_ns, int64_t to_ns) const;
   // camera(to)_from_camera(from): maps camera coordinates at `from_ns` into those at `to_ns`.
   std::optional<Eigen::Isometry3d> camera_motion(int64_t from_ns, int64_t to_ns) const;
   void clear() { samples_.clear(); }
