@@ -90,6 +90,7 @@ const std::set<std::string> kRunAsWritten = {
     "build/bin/vigor_experiment fixed_repeatability --json",
     "build/bin/vigor_experiment fixed_stereo_vs_mono --json",
     "build/bin/vigor_experiment fixed_homography_convergence --json",
+    "build/bin/vigor_experiment tracker_speed_limit --json",
     // components/plot_tool/README.md
     "vigor plot build/run/demo-*/demo.mcap --out build/run/plots --log-error",
 };
@@ -103,6 +104,10 @@ const std::map<std::string, std::string> kHelpInstead = {
     // docs/results.md
     {"build/bin/vigor_experiment tracker_vs_visp --json",
      "needs the optional ViSP build (VIGOR_WITH_VISP=1); 2 min 17 s on a loaded machine"},
+    {"build/bin/vigor_experiment tracker_groundtruth --json",
+     "needs ViSP's reference data (visp-images-data, 225 MB, an opt-in: VIGOR_WITH_VISP=1)"},
+    {"build/bin/vigor_experiment tracker_real_video --json",
+     "needs ViSP's reference data (visp-images-data, 225 MB, an opt-in: VIGOR_WITH_VISP=1)"},
     {"build/bin/vigor_bench_record --json", "two cases of 60 s each: over 2 minutes"},
     {"build/bin/vigor_bench_camera --json",
      "a benchmark: it exits 1 when a rate it tries is not sustained, which depends on the "
