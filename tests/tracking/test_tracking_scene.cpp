@@ -144,14 +144,29 @@ TEST_F(TrackingScene, StaticJitterIsSmall) {
   EXPECT_LT(bias.deg, 0.05);
 }
 
+// The scene clear and with an occluder over 15 % of the part's image, and a tracker started
+// 3 mm / 1 deg off.
+struct OcclusionScene {
+  explicit OcclusionScene(const scene::Model& model, const Eigen::Isometry3d& start)
+      : clear(model, camera),
+        occluded(model, camera, occluding()),
+        tracker(std::make_shared<BspVisibility>(model), camera) {
+    tracker.initialise(start);
+  }
+  static scene::RenderOptions occluding() {
+    scene::RenderOptions options;
+    options.occlusion.fraction = 0.15;
+    return options;
+  }
+  CameraModel camera{CameraIntrinsics{}};
+  scene::SceneRenderer clear, occluded;
+  EdgeTracker tracker;
+};
+
 // An occluder arriving while TRACKING (a welder's arm, a hose) costs nodes, not the track.
 TEST_F(TrackingScene, SurvivesPartialOcclusion) {
-  const CameraModel camera{CameraIntrinsics{}};
-  scene::RenderOptions options;
-  options.occlusion.fraction = 0.15;
-  scene::SceneRenderer clear(model_, camera), occluded(model_, camera, options);
-  EdgeTracker tracker(std::make_shared<BspVisibility>(model_), camera);
-  tracker.initialise(offset(truth_, 3.0, 1.0, 1));
+  OcclusionScene scene(model_, offset(truth_, 3.0, 1.0, 1));
+  auto& [camera, clear, occluded, tracker] = scene;
   for (int i = 0; i < 4; ++i) tracker.track(clear.render(truth_).image);
   ASSERT_EQ(tracker.status(), TrackStatus::kTracking);
   TrackResult r;
@@ -169,12 +184,8 @@ TEST_F(TrackingScene, SurvivesPartialOcclusion) {
 // Started with a third of the contour hidden, the pose cannot show enough of itself to be
 // trusted: the tracker stays INITIALISING and says why, and takes it once the view clears.
 TEST_F(TrackingScene, AStartUnderHeavyOcclusionWaitsForTheViewToClear) {
-  const CameraModel camera{CameraIntrinsics{}};
-  scene::RenderOptions options;
-  options.occlusion.fraction = 0.15;
-  scene::SceneRenderer clear(model_, camera), occluded(model_, camera, options);
-  EdgeTracker tracker(std::make_shared<BspVisibility>(model_), camera);
-  tracker.initialise(offset(truth_, 3.0, 1.0, 1));
+  OcclusionScene scene(model_, offset(truth_, 3.0, 1.0, 1));
+  auto& [camera, clear, occluded, tracker] = scene;
   TrackResult r;
   for (int i = 0; i < 6; ++i) {
     r = tracker.track(occluded.render(truth_).image);

@@ -30,6 +30,18 @@ bool JointMotion::observe(int64_t stamp_ns, const kinematics::JointVector& q,
   return true;
 }
 
+std::optional<kinematics::JointVector> JointMotion::between_samples(
+    int64_t stamp_ns, kinematics::JointVector Sample::*field) const {
+  // The first sample after `stamp_ns`; the one before it exists (callers check the range).
+  const auto after = std::upper_bound(samples_.begin(), samples_.end(), stamp_ns,
+                                      [](int64_t t, const Sample& s) { return t < s.stamp_ns; });
+  const Sample& b = *after;
+  const Sample& a = *(after - 1);
+  if (b.stamp_ns - a.stamp_ns > config_.max_gap_ns) return std::nullopt;
+  const double s = static_cast<double>(stamp_ns - a.stamp_ns) / (b.stamp_ns - a.stamp_ns);
+  return kinematics::JointVector(a.*field + s * (b.*field - a.*field));
+}
+
 std::optional<kinematics::JointVector> JointMotion::joints_at(int64_t stamp_ns) const {
   if (samples_.empty() || stamp_ns < samples_.front().stamp_ns) return std::nullopt;
   const Sample& newest = samples_.back();
@@ -37,14 +49,7 @@ std::optional<kinematics::JointVector> JointMotion::joints_at(int64_t stamp_ns) 
     if (stamp_ns - newest.stamp_ns > config_.max_extrapolation_ns) return std::nullopt;
     return kinematics::JointVector(newest.q + newest.qdot * ((stamp_ns - newest.stamp_ns) * 1e-9));
   }
-  // The first sample after `stamp_ns`; the one before it exists since stamp_ns >= front.
-  const auto after = std::upper_bound(samples_.begin(), samples_.end(), stamp_ns,
-                                      [](int64_t t, const Sample& s) { return t < s.stamp_ns; });
-  const Sample& b = *after;
-  const Sample& a = *(after - 1);
-  if (b.stamp_ns - a.stamp_ns > config_.max_gap_ns) return std::nullopt;
-  const double s = static_cast<double>(stamp_ns - a.stamp_ns) / (b.stamp_ns - a.stamp_ns);
-  return kinematics::JointVector(a.q + s * (b.q - a.q));
+  return between_samples(stamp_ns, &Sample::q);
 }
 
 std::optional<kinematics::JointVector> JointMotion::joint_change(int64_t from_ns,
@@ -57,13 +62,7 @@ std::optional<kinematics::JointVector> JointMotion::joint_change(int64_t from_ns
   // Velocity at t: linear between samples, the last one held after the newest.
   auto velocity_at = [&](int64_t t) -> std::optional<kinematics::JointVector> {
     if (t >= samples_.back().stamp_ns) return samples_.back().qdot;
-    const auto after = std::upper_bound(samples_.begin(), samples_.end(), t,
-                                        [](int64_t x, const Sample& s) { return x < s.stamp_ns; });
-    const Sample& b = *after;
-    const Sample& a = *(after - 1);
-    if (b.stamp_ns - a.stamp_ns > config_.max_gap_ns) return std::nullopt;
-    const double s = static_cast<double>(t - a.stamp_ns) / (b.stamp_ns - a.stamp_ns);
-    return kinematics::JointVector(a.qdot + s * (b.qdot - a.qdot));
+    return between_samples(t, &Sample::qdot);
   };
   // Trapezoids between lo, every sample stamp inside (lo, hi), and hi.
   kinematics::JointVector change = kinematics::JointVector::Zero();

@@ -53,6 +53,11 @@ class JointMotion {
     int64_t stamp_ns;
     kinematics::JointVector q, qdot;
   };
+  // `field` (q or qdot) linear between the samples around `stamp_ns`, which must lie inside the
+  // history and before its newest sample; nullopt across a gap.
+  std::optional<kinematics::JointVector> between_samples(
+      int64_t stamp_ns, kinematics::JointVector Sample::*field) const;
+
   kinematics::ArmModel arm_;
   Eigen::Isometry3d flange_from_camera_;
   JointMotionConfig config_;
