@@ -353,6 +353,13 @@ TEST_F(ImportTest, StlErrors) {
       HasSubstr(
           truncated +
           ": binary STL of 12 triangles must be 84 + 50 x 12 = 684 bytes, the file has 677 bytes"));
+  // A truncated binary file whose header begins with "solid", as many CAD exporters write it:
+  // still a binary STL of the wrong size, not "malformed ASCII".
+  const std::string solid_binary = binary_stl(stl_cube(), "solid exported by a CAD tool");
+  const std::string truncated_solid =
+      write("truncated_solid.stl", solid_binary.substr(0, solid_binary.size() - 7));
+  EXPECT_THAT(error_of([&] { load_stl(truncated_solid); }),
+              HasSubstr(": binary STL of 12 triangles must be 84 + 50 x 12 = 684 bytes"));
   const std::string tiny = write("tiny.stl", "abc");
   EXPECT_THAT(error_of([&] { load_stl(tiny); }), HasSubstr(tiny + ": not an STL file: 3 bytes"));
   const std::string ascii = ascii_stl(stl_cube());

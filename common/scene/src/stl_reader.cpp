@@ -4,6 +4,7 @@
 #include <spdlog/fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -176,9 +177,12 @@ Model load_stl(const std::string& path, const ModelOptions& options) {
   const bool binary_size =
       data.size() >= 84 &&
       84 + 50 * static_cast<std::uint64_t>(read_u32(data.data() + 80)) == data.size();
+  // ASCII STL is text: a NUL after the header means a binary file that begins with "solid" and
+  // whose size is wrong (truncated), which the ASCII parser would only call malformed.
+  const bool text = data.find('\0', std::min<size_t>(80, data.size())) == std::string::npos;
   if (binary_size) {
     read_binary(path, data, triangles);
-  } else if (starts_with_solid(data)) {
+  } else if (starts_with_solid(data) && text) {
     name = read_ascii(path, data, triangles);
   } else if (data.size() < 84) {
     throw std::runtime_error(
