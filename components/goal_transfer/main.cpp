@@ -278,17 +278,24 @@ class GoalTransfer {
     return true;
   }
 
-  bool collecting() {
+  // What the streams are wanted for, read once under one lock: a frame or a marker set is judged
+  // by one state, not by a request that changed between two reads.
+  struct Wanted {
+    bool collecting = false;        // a TEACH or COMPUTE_GOAL is gathering exposures
+    bool reference_active = false;  // the workpiece monitor watches against the reference
+    bool any() const { return collecting || reference_active; }
+  };
+  Wanted wanted() {
     std::lock_guard lock(mutex_);
-    return request_ != Request::kNone;
+    return {request_ != Request::kNone, reference_.has_value()};
   }
 
   void on_frame(std::size_t c, const msg::ImageFrame& m, const runtime::SampleMeta& meta) {
     Camera& cam = cameras_[c];
     std::lock_guard cam_lock(cam.mutex);
-    const bool busy = collecting();
-    if (!busy && !reference_active()) return;  // nothing to watch, nothing asked
-    if (!first_in_period(cam.frame_bucket, m.stamp_ns(), busy)) return;
+    const Wanted w = wanted();
+    if (!w.any()) return;  // nothing to watch, nothing asked
+    if (!first_in_period(cam.frame_bucket, m.stamp_ns(), w.collecting)) return;
     const std::int64_t t0 = runtime::monotonic_ns();
     PixelsById found;
     try {
@@ -315,17 +322,13 @@ class GoalTransfer {
       patches[p.id()] = Eigen::Vector2d(p.u(), p.v());
     }
     Camera& cam = cameras_[c];
-    if (!collecting() && !reference_active()) return;  // as on_frame: nothing to pair with
+    const Wanted w = wanted();
+    if (!w.any()) return;  // as on_frame: nothing to pair with
     {
       std::lock_guard cam_lock(cam.mutex);
-      if (!first_in_period(cam.marker_bucket, m.header().stamp_ns(), collecting())) return;
+      if (!first_in_period(cam.marker_bucket, m.header().stamp_ns(), w.collecting)) return;
     }
     push(2 + c, m.header().stamp_ns(), std::move(patches));
-  }
-
-  bool reference_active() {
-    std::lock_guard lock(mutex_);
-    return reference_.has_value();
   }
 
   // Streams 0, 1: the targets in each camera; 2, 3: the patches.
