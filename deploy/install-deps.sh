@@ -16,8 +16,10 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libzstd-dev liblz4-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # two-host tests (network namespaces, link cuts, loss)
-  iproute2 nftables procps
+  # two-host tests (network namespaces, link cuts, loss; nsenter; a clock offset by faketime)
+  iproute2 nftables procps util-linux faketime
+  # another vendor's DDS reads the cell's topics (tests/interop)
+  cyclonedds-dev cyclonedds-tools
 )
 # Opt-in: ViSP's model-based tracker for the tracker_vs_visp benchmark only (~38 MB with its
 # dependencies). Debian's libvisp-mbt-dev has no VISPConfig.cmake; tests/experiments/visp finds
