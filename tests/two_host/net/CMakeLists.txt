@@ -1,0 +1,2 @@
+vigor_add_library(vigor_two_host_network SOURCES src/two_host_network.cpp
+  DEPS vigor_test_support nlohmann_json::nlohmann_json PUBLIC_DEPS vigor_runtime_process)
