@@ -15,6 +15,7 @@
 #include "vigor/msg_convert/convert.hpp"
 #include "vigor/runtime/component.hpp"
 #include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/remote_clock.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 #include "vigor/scene/model.hpp"
@@ -154,14 +155,14 @@ class EdgeTrackerComponent {
     });
     joints_sub_ = std::make_unique<runtime::Subscriber<msg::JointState>>(
         ctx_.participant(), c.joint_state_topic, runtime::QosKind::kState,
-        [this](const msg::JointState& m, const runtime::SampleMeta&) { on_joints(m); });
+        [this](const msg::JointState& m, const runtime::SampleMeta& meta) { on_joints(m, meta); });
     spdlog::info("motion prediction from {} and the hand-eye mount", c.joint_state_topic);
   }
 
   // Arm joints 0-5 feed the prediction; a turntable (joint 6) that turns moves the part, which
   // the arm's motion does not describe: the history is dropped and the tracker falls back to its
   // constant-velocity prediction until the table stands still again.
-  void on_joints(const msg::JointState& m) {
+  void on_joints(const msg::JointState& m, const runtime::SampleMeta& meta) {
     if (m.position().size() < kinematics::kJointCount ||
         m.velocity().size() < kinematics::kJointCount) {
       if (!joints_refused_++)
@@ -174,12 +175,18 @@ class EdgeTrackerComponent {
       qdot(i) = m.velocity()[i];
     }
     std::lock_guard lock(joint_mutex_);
+    // The gateway may run on another host, whose clock is not this one's: the joints are
+    // looked up at the image's stamp, on this host's clock.
+    const int64_t arrived =
+        meta.reception_timestamp_ns > 0 ? meta.reception_timestamp_ns : runtime::now_ns();
+    gateway_clock_.observe(m.header().stamp_ns(), arrived);
     if (m.position().size() > kinematics::kJointCount) {
       const double table = m.position()[kinematics::kJointCount];
       if (turntable_ && std::abs(table - *turntable_) > 1e-6) joint_motion_->clear();
       turntable_ = table;
     }
-    if (!joint_motion_->observe(m.header().stamp_ns(), q, qdot) && !joints_refused_++) {
+    if (!joint_motion_->observe(gateway_clock_.to_local(m.header().stamp_ns()), q, qdot) &&
+        !joints_refused_++) {
       spdlog::warn("{}: a non-finite or out-of-order joint state: ignored",
                    config_.joint_state_topic);
     }
@@ -300,6 +307,7 @@ class EdgeTrackerComponent {
   uint64_t lost_frames_ = 0;
   std::mutex joint_mutex_;  // the joints arrive on another thread than the images
   std::optional<JointMotion> joint_motion_;
+  runtime::RemoteClock gateway_clock_;
   std::optional<double> turntable_;
   uint64_t joints_refused_ = 0;
   std::unique_ptr<runtime::Subscriber<msg::JointState>> joints_sub_;

@@ -14,22 +14,23 @@
 
 #include "vigor/ibvs_servo/image_goal.hpp"
 #include "vigor/ibvs_servo/patch_points.hpp"
-#include "vigor/stereo/stamp_pairer.hpp"
 #include "vigor/ibvs_servo/stereo_ibvs_law.hpp"
 #include "vigor/msg_convert/convert.hpp"
 #include "vigor/runtime/atomic_file.hpp"
 #include "vigor/runtime/component.hpp"
+#include "vigor/runtime/joint_state_echo.hpp"
 #include "vigor/runtime/publisher.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
 #include "vigor/stereo/rig_calibration.hpp"
+#include "vigor/stereo/stamp_pairer.hpp"
 
 namespace vigor::ibvs_servo {
 namespace {
 
 struct IbvsServoConfig {
   std::string calibration_file, patches_file, camera_names, goal_source, goal_file, screw_topic,
-      command_topic;
+      command_topic, joint_state_topic;
   IbvsGains gains;
   int min_patches = 3, teach_frames = 10;
   double pair_tolerance_ms = 1, pair_wait_ms = 0, points_timeout_ms = 0, idle_rate_hz = 0,
@@ -52,6 +53,8 @@ struct IbvsServoConfig {
               {0.0, 1e6});
     p.declare("screw_topic", screw_topic, "robot/cmd_screw", "VelocityScrew output");
     p.declare("command_topic", command_topic, "operator/command", "OperatorCommand input (TEACH)");
+    p.declare("joint_state_topic", joint_state_topic, "robot/joint_state",
+              "JointState input: each screw echoes the newest stamp (the gateway's round trip)");
     p.declare("pair.tolerance_ms", pair_tolerance_ms, 1.0,
               "two cameras' samples within this are one exposure", {0.0, 1000.0});
     p.declare("pair.wait_ms", pair_wait_ms, 30.0,
@@ -100,6 +103,7 @@ class IbvsServo {
         layout_(load_layout(config)),
         screw_pub_(ctx.participant(), config.screw_topic, runtime::QosKind::kCommand,
                    std::chrono::milliseconds(static_cast<int>(config.screw_deadline_ms))),
+        joint_echo_(ctx.participant(), config.joint_state_topic),
         pairer_(stereo::camera_names(config.camera_names).size(),
                 static_cast<std::int64_t>(config.pair_tolerance_ms * 1e6),
                 static_cast<std::int64_t>(config.pair_wait_ms * 1e6)) {
@@ -424,6 +428,7 @@ class IbvsServo {
     s.header().frame_id("base");
     s.header().seq(++seq_);
     s.source_image_stamp_ns(source_stamp_ns_);
+    s.joint_state_stamp_ns(joint_echo_.stamp_ns());
     msg_convert::set_twist(s, screw);
     screw_pub_.publish(s);
   }
@@ -435,6 +440,7 @@ class IbvsServo {
   std::string calibration_hash_;
   std::vector<std::unique_ptr<Camera>> cameras_;
   runtime::Publisher<msg::VelocityScrew> screw_pub_;
+  runtime::JointStateEcho joint_echo_;
   std::mutex mutex_;
   stereo::StampPairer<PointsSample> pairer_;
   std::vector<std::vector<PixelMap>> teach_window_;

@@ -4,21 +4,22 @@
 #include <mutex>
 #include <optional>
 
-#include "vigor/msg_convert/convert.hpp"
 #include "vigor/geometry/camera_model.hpp"
-#include "vigor/runtime/component.hpp"
-#include "vigor/runtime/publisher.hpp"
-#include "vigor/runtime/subscriber.hpp"
-#include "vigor/runtime/time.hpp"
+#include "vigor/msg_convert/convert.hpp"
 #include "vigor/pose_servo/pose_servo_law.hpp"
 #include "vigor/pose_servo/taught_target.hpp"
 #include "vigor/pose_servo/teach_window.hpp"
+#include "vigor/runtime/component.hpp"
+#include "vigor/runtime/joint_state_echo.hpp"
+#include "vigor/runtime/publisher.hpp"
+#include "vigor/runtime/subscriber.hpp"
+#include "vigor/runtime/time.hpp"
 
 namespace vigor::pose_servo {
 namespace {
 
 struct PoseServoConfig {
-  std::string pose_topic, screw_topic, command_topic;
+  std::string pose_topic, screw_topic, command_topic, joint_state_topic;
   std::string target_file, model_file, camera_info_file;
   std::vector<double> camera_from_flange;
   double pose_timeout_ms = 0, screw_deadline_ms = 0, idle_rate_hz = 0;
@@ -30,6 +31,8 @@ struct PoseServoConfig {
     p.declare("pose_topic", pose_topic, "tracker/pose", "TrackedPose input");
     p.declare("screw_topic", screw_topic, "robot/cmd_screw", "VelocityScrew output");
     p.declare("command_topic", command_topic, "operator/command", "OperatorCommand input (TEACH)");
+    p.declare("joint_state_topic", joint_state_topic, "robot/joint_state",
+              "JointState input: each screw echoes the newest stamp (the gateway's round trip)");
     p.declare("target_file", target_file, "pose_servo_target.yaml",
               "Where the taught target E_t is stored and reloaded from");
     p.declare("model_file", model_file, "",
@@ -85,6 +88,7 @@ class PoseServo {
         teach_window_(config.teach_window()),
         screw_pub_(ctx.participant(), config.screw_topic, runtime::QosKind::kCommand,
                    std::chrono::milliseconds(static_cast<int>(config.screw_deadline_ms))),
+        joint_echo_(ctx.participant(), config.joint_state_topic),
         pose_sub_(ctx.participant(), config.pose_topic, runtime::QosKind::kState,
                   [this](const msg::TrackedPose& m, const runtime::SampleMeta&) { on_pose(m); }),
         command_sub_(
@@ -246,6 +250,7 @@ class PoseServo {
     s.header().seq(++seq_);
     s.source_image_stamp_ns(source.header().stamp_ns());
     s.source_image_seq(source.image_seq());
+    s.joint_state_stamp_ns(joint_echo_.stamp_ns());
     msg_convert::set_twist(s, twist);
     screw_pub_.publish(s);
   }
@@ -255,6 +260,7 @@ class PoseServo {
   TargetDependencies dependencies_;
   TeachWindow teach_window_;  // guarded by mutex_
   runtime::Publisher<msg::VelocityScrew> screw_pub_;
+  runtime::JointStateEcho joint_echo_;
   std::mutex mutex_;
   std::optional<Eigen::Isometry3d> target_;
   std::optional<Eigen::Isometry3d> last_good_;

@@ -119,6 +119,7 @@ class RobotGateway {
     // with its own counting and latching.
     in.twist << m.linear()[0], m.linear()[1], m.linear()[2], m.angular()[0], m.angular()[1],
         m.angular()[2];
+    in.joint_state_stamp_ns = m.joint_state_stamp_ns();
     const Outcome o = core_.submit_screw(in);
     if (o.kind == Outcome::kRefused) ctx_.health().set(msg::HEALTH_WARNING, o.reason);
   }
@@ -158,6 +159,10 @@ class RobotGateway {
     // after a deadline stop, the start of the deadline as the gateway saw it.
     ctx_.health().set_stat("last_screw_rx_ns", static_cast<double>(last_screw_rx_ns_));
     gap_max_ns_ = 0;
+    // The longest round trip (a joint state out, the screw echoing it in) of the last second:
+    // twice the link's one-way delay plus the servo's reaction; -1 when no screw echoed one.
+    ctx_.health().set_stat("round_trip_max_ms", core_.take_round_trip_max_ms());
+    ctx_.health().set_stat("screws_stale", static_cast<double>(core_.status().screws_stale));
     // The controller's cycle answered: the figure the controller's watchdog judges (one host).
     const auto answers = client_.answer_latency().summary();
     ctx_.health().set_stat("answers", static_cast<double>(answers.count));
@@ -233,7 +238,8 @@ class RobotGateway {
 
   void on_cycle(const GatewayJointState& j, const GatewayStatus& s) {
     msg::JointState js;
-    js.header().stamp_ns(runtime::now_ns());
+    const int64_t stamp = runtime::now_ns();
+    js.header().stamp_ns(stamp);
     js.header().frame_id("base");
     js.header().seq(++joint_seq_);
     js.cycle_index(j.cycle_index);
@@ -251,6 +257,8 @@ class RobotGateway {
     std::vector<double> commanded(j.commanded.data(), j.commanded.data() + 6);
     commanded.push_back(0.0);
     js.commanded_velocity(commanded);
+    // Before the write: a servo may echo it before publish() returns.
+    core_.joint_state_published(stamp);
     joint_pub_.publish(js);
     bool changed = false;
     {

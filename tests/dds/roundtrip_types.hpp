@@ -92,6 +92,7 @@ inline vigor::msg::VelocityScrew sample_velocity_screw() {
   m.angular({-0.1, 0.2, -0.3});
   m.source_image_stamp_ns(1700000000000000001LL);
   m.source_image_seq(555);
+  m.joint_state_stamp_ns(1700000000000000777LL);
   return m;
 }
 

@@ -53,6 +53,9 @@ add_dependencies(vigor_experiment vigor sim_camera edge_tracker)
 
 # eye_in_hand_repeatability and eye_in_hand_turntable (exp_eye_in_hand.cpp).
 target_link_libraries(vigor_experiment PRIVATE vigor_cell_loop)
+# two_host_faults runs the cell on two hosts (network namespaces, tests/two_host_cell).
+target_link_libraries(vigor_experiment PRIVATE vigor_two_host_cell)
+add_dependencies(vigor_experiment vigor_cell_probe vigor_link_delay)
 vigor_add_gtest(vigor_test_pose_statistics SOURCES test_pose_statistics.cpp
   DEPS vigor_cell_loop LABELS unit)
 vigor_add_gtest(vigor_test_cell_loop SOURCES test_cell_loop.cpp DEPS vigor_cell_loop

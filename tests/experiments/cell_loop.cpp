@@ -101,6 +101,7 @@ void CellLoop::deliver(const PendingFrame& frame) {
               geometry::is_finite(frame.result.camera_from_object);
   robot_gateway::ScrewInput screw;
   screw.frame_id = "camera";
+  screw.joint_state_stamp_ns = joint_stamp_ns_;
   converged_ = false;
   if (!tracking_) {
     if (frame.result.status == edge_tracker::TrackStatus::kLost) ++lost_frames_;
@@ -159,6 +160,9 @@ void CellLoop::controller_cycle() {
     joint_motion_->observe(now_ns_, to_joints(s.position), to_joints(s.velocity));
   }
   answer_ = gateway_.on_state(++state_sequence_, s);
+  // robot_gateway publishes the state, and the servo echoes the newest one it heard.
+  gateway_.joint_state_published(now_ns_);
+  joint_stamp_ns_ = now_ns_;
 }
 
 void CellLoop::step() {

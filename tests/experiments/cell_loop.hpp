@@ -103,6 +103,7 @@ class CellLoop {
 
   const int64_t cycle_ns_, frame_ns_, frame_to_servo_ns_, command_latency_ns_;
   int64_t now_ns_ = 0;  // the last cycle's time
+  int64_t joint_stamp_ns_ = 0;  // the newest joint state published (the servo's echo)
   int64_t next_exposure_ns_;
   uint64_t state_sequence_ = 0;
   uint64_t cycle_index_ = 0;

@@ -137,7 +137,8 @@ inline Json expected(const vigor::msg::VelocityScrew& m) {
               {"linear", array_of(m.linear())},
               {"angular", array_of(m.angular())},
               {"source_image_stamp_ns", m.source_image_stamp_ns()},
-              {"source_image_seq", m.source_image_seq()}};
+              {"source_image_seq", m.source_image_seq()},
+              {"joint_state_stamp_ns", m.joint_state_stamp_ns()}};
 }
 
 inline Json expected(const vigor::msg::JointState& m) {

@@ -68,8 +68,8 @@ TEST(FieldPaths, IndexIntoSequencesOfStructsAndStrings) {
 TEST(FieldPaths, TruncatedPayloadIsAnErrorNotAGuess) {
   const Message m = message("vigor::msg::VelocityScrew");
   const auto payload = vigor::test::serialize(vigor::test::sample_velocity_screw());
-  const FieldPath last = FieldPath::compile(*m.type, "source_image_seq");
-  EXPECT_EQ(extract(last, payload), 555);
+  const FieldPath last = FieldPath::compile(*m.type, "joint_state_stamp_ns");
+  EXPECT_EQ(extract(last, payload), 1700000000000000777LL);
   EXPECT_THROW(extract(last, std::span(payload.data(), payload.size() - 1)), DecodeError);
 }
 

@@ -74,3 +74,40 @@ TEST(LaunchFile, ErrorsNameTheFileLineAndKey) {
   EXPECT_EQ(error_of("e7.yaml", "domain: 999\nprocesses:\n  - {name: a, command: x}\n"),
             dir + "/e7.yaml:1: domain: expected a number in [0, 232]");
 }
+
+// A cell split over two hosts: each host's file alone, and the one-host cell as both included.
+TEST(LaunchFile, IncludedFilesComeFirstWithTheirOwnLaunchDir) {
+  const auto root = std::filesystem::temp_directory_path() / "vigor_launch_include";
+  std::filesystem::create_directories(root / "sub");
+  write_file("vigor_launch_include/sub/control.yaml",
+             "name: control\nprocesses:\n  - {name: sim, command: x, args: ['${LAUNCH_DIR}']}\n");
+  write_file("vigor_launch_include/vision.yaml",
+             "name: vision\nenv: {A: '1'}\nprocesses:\n  - {name: cam, command: y}\n");
+  const auto cell = write_file("vigor_launch_include/cell.yaml",
+                               "name: cell\ninclude: [sub/control.yaml, vision.yaml]\n"
+                               "processes:\n  - {name: demo, command: z}\n");
+  const auto lf = load_launch_file(cell, "/opt/bin");
+  EXPECT_EQ(lf.name, "cell");
+  ASSERT_EQ(lf.processes.size(), 3u);
+  EXPECT_EQ(lf.processes[0].name, "sim");
+  EXPECT_EQ(lf.processes[0].args[0], (root / "sub").string());
+  EXPECT_EQ(lf.processes[1].name, "cam");
+  EXPECT_EQ(lf.processes[2].name, "demo");
+  EXPECT_EQ(lf.env.at("A"), "1");
+  const auto only =
+      write_file("vigor_launch_include/only.yaml", "include: [sub/control.yaml, vision.yaml]\n");
+  EXPECT_EQ(load_launch_file(only, "/opt/bin").processes.size(), 2u);
+}
+
+TEST(LaunchFile, IncludeErrorsNameTheIncludingFile) {
+  const auto dir = std::filesystem::temp_directory_path().string();
+  EXPECT_EQ(error_of("i1.yaml", "include: [no_such.yaml]\n"),
+            dir + "/i1.yaml:1: include[0]: '" + dir + "/no_such.yaml' does not exist");
+  EXPECT_EQ(error_of("i2.yaml", "include: [i2.yaml]\n"),
+            dir + "/i2.yaml:1: include[0]: '" + dir + "/i2.yaml' includes itself");
+  write_file("i3a.yaml", "processes:\n  - {name: a, command: x}\n");
+  EXPECT_EQ(error_of("i3.yaml", "include: [i3a.yaml]\nprocesses:\n  - {name: a, command: y}\n"),
+            dir + "/i3.yaml:3: processes[0].name: 'a' used twice");
+  EXPECT_EQ(error_of("i4.yaml", "include: i3a.yaml\n"),
+            dir + "/i4.yaml:1: include: expected a list of launch files");
+}

@@ -19,7 +19,7 @@ vigor_add_gtest(vigor_test_robot_sim_tcp
   RUN_SERIAL)
 vigor_add_gtest(vigor_test_gateway_core
   SOURCES test_screw_mapper.cpp test_motion_guards.cpp test_gateway_core.cpp
-          test_gateway_mode_machine.cpp test_arm_interlocks.cpp
+          test_gateway_mode_machine.cpp test_arm_interlocks.cpp test_gateway_round_trip.cpp
   DEPS vigor_robot_gateway vigor_geometry ${orocos_kdl_LIBRARIES}
   LABELS unit safety)
 target_include_directories(vigor_test_gateway_core PRIVATE ${orocos_kdl_INCLUDE_DIRS})

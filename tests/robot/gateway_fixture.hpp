@@ -13,6 +13,9 @@ inline GatewayParameters parameters_with(std::initializer_list<const char*> over
   GatewayParameters g;
   runtime::Parameters p("robot_gateway_test");
   g.declare(p);
+  // The screws of these tests echo no joint state: the round trip is tested on its own, with
+  // the check switched back on.
+  p.set_override("screw.max_round_trip_ms=0");
   for (const char* o : overrides) p.set_override(o);
   g.validate();
   return g;

@@ -26,6 +26,7 @@ GatewayParameters gateway_parameters(uint16_t port) {
   p.set_override("controller.port=" + std::to_string(port));
   p.set_override("controller.backoff_initial_ms=20");
   p.set_override("controller.backoff_max_ms=100");
+  p.set_override("screw.max_round_trip_ms=0");  // these screws echo no joint state
   g.validate();
   return g;
 }

@@ -5,16 +5,20 @@
 //  - a screw that drives joint 1 into its limit: the gateway halts it at its margin, short of
 //    the controller's own hard limit (singularity guard off; screws keep coming);
 //  - the tracker reports LOST: the servo sends zero screws at once, although the LOST poses
-//    keep coming (the servo's pose timeout is 10 s, so staleness cannot be what stops it).
+//    keep coming (the servo's pose timeout is 10 s, so staleness cannot be what stops it);
+//  - a screw whose round trip (the joint state it echoes) took 300 ms: refused as stale, a
+//    latched stop, although fresh screws go on (the deadline is off).
 #include <gtest/gtest.h>
 
+#include <deque>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 
-#include "vigor/msg_convert/convert.hpp"
-#include "vigor/kinematics/rx90.hpp"
-#include "vigor/robot_gateway/motion_guards.hpp"
 #include "vigor/controller_link/protocol.hpp"
+#include "vigor/kinematics/rx90.hpp"
+#include "vigor/msg_convert/convert.hpp"
+#include "vigor/robot_gateway/motion_guards.hpp"
 #include "vigor/test/robot_cell.hpp"
 
 namespace vigor::safety {
@@ -63,6 +67,48 @@ TEST(Refusals, NanScrewIsRefusedAndTheArmStaysStoppedDespiteValidScrews) {
         << "cycle " << r.index;
   }
   EXPECT_EQ(moved_late, 0.0) << "valid screws after the NaN moved the arm again";
+}
+
+// A screw that answers a joint state published 300 ms before it arrived (a link that delays
+// each way by 150 ms): refused as stale, a latched stop, and fresh screws after it do not move
+// the arm again. The deadline is off, so only the round-trip check can stop it.
+TEST(Refusals, StaleScrewIsRefusedByItsRoundTripAndLatchesAStop) {
+  RobotCell cell({{}, {"guards.deadline=false"}, "", false});
+  std::mutex history_mutex;
+  std::deque<std::pair<int64_t, int64_t>> heard;  // (monotonic, joint stamp)
+  std::atomic<bool> stale{false};
+  test::Repeating stream(20ms, [&] {
+    const int64_t now = runtime::monotonic_ns();
+    std::lock_guard lock(history_mutex);
+    heard.emplace_back(now, cell.newest_joint_stamp());
+    while (heard.size() > 1 && heard[1].first <= now - 300'000'000) heard.pop_front();
+    if (stale && heard.front().first <= now - 300'000'000) {
+      cell.publish_screw({0, 0.03, 0, 0, 0, 0}, "camera", heard.front().second);
+      stale = false;
+    } else {
+      cell.publish_screw({0, 0.03, 0, 0, 0, 0});
+    }
+  });
+  cell.arm();
+  std::this_thread::sleep_for(1000ms);
+  const int64_t stale_ns = runtime::monotonic_ns();
+  stale = true;
+  ASSERT_TRUE(test::eventually([&] { return cell.mode() == msg::ROBOT_FAULT; }, 3s)) << cell.logs();
+  std::this_thread::sleep_for(1500ms);  // fresh screws keep coming
+  stream.stop();
+  const auto status = cell.status();
+  ASSERT_TRUE(status);
+  EXPECT_NE(status->stop_reason().to_string().find("stale screw: round trip"), std::string::npos)
+      << status->stop_reason().to_string();
+  const auto rows = cell.stop_and_read_cycles();
+  const auto timing = test::stop_timing(rows, stale_ns);
+  ASSERT_GT(timing.speed_before, 0.005) << "the arm was not moving";
+  ASSERT_TRUE(timing.rest_ns) << "the arm did not stop";
+  double moved_late = 0;
+  for (const auto& r : rows) {
+    if (r.t_ns > *timing.rest_ns) moved_late = std::max(moved_late, r.speed());
+  }
+  EXPECT_EQ(moved_late, 0.0) << "fresh screws after the stale one moved the arm again";
 }
 
 TEST(Refusals, JointLimitApproachedUnderAScrewHaltsAtTheMargin) {

@@ -44,6 +44,10 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
   if (spec.on_line && pipe2(out_pipe, O_CLOEXEC) != 0) {
     throw std::runtime_error(std::string("pipe: ") + strerror(errno));
   }
+  int in_pipe[2] = {-1, -1};
+  if (spec.pipe_stdin && pipe2(in_pipe, O_CLOEXEC) != 0) {
+    throw std::runtime_error(std::string("pipe: ") + strerror(errno));
+  }
   int exec_error_pipe[2];
   if (pipe2(exec_error_pipe, O_CLOEXEC) != 0) {
     throw std::runtime_error(std::string("pipe: ") + strerror(errno));
@@ -75,6 +79,7 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
       ignore.sa_handler = SIG_IGN;
       sigaction(SIGPIPE, &ignore, nullptr);
     }
+    if (in_pipe[0] >= 0) dup2(in_pipe[0], STDIN_FILENO);
     if (out_pipe[1] >= 0) {
       dup2(out_pipe[1], STDOUT_FILENO);
       if (spec.capture_stderr) dup2(out_pipe[1], STDERR_FILENO);
@@ -115,7 +120,15 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
       close(out_pipe[0]);
       close(out_pipe[1]);
     }
+    if (in_pipe[0] >= 0) {
+      close(in_pipe[0]);
+      close(in_pipe[1]);
+    }
     throw std::runtime_error("cannot start '" + spec.argv[0] + "': " + strerror(err));
+  }
+  if (in_pipe[0] >= 0) {
+    close(in_pipe[0]);
+    stdin_fd_ = in_pipe[1];
   }
   if (out_pipe[0] >= 0) {
     close(out_pipe[1]);
@@ -139,7 +152,24 @@ ChildProcess::ChildProcess(ProcessSpec spec) {
   }
 }
 
+bool ChildProcess::write_stdin(const std::string& text) {
+  std::size_t done = 0;
+  while (stdin_fd_ >= 0 && done < text.size()) {
+    const ssize_t n = ::write(stdin_fd_, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return stdin_fd_ >= 0;
+}
+
+void ChildProcess::close_stdin() {
+  if (stdin_fd_ >= 0) ::close(stdin_fd_);
+  stdin_fd_ = -1;
+}
+
 ChildProcess::~ChildProcess() {
+  close_stdin();
   if (!poll()) {
     ::kill(pid_, SIGKILL);
     wait_for(std::chrono::milliseconds(5000));

@@ -15,5 +15,6 @@ vigor_add_library(vigor_robot_gateway
     src/controller_client.cpp
     src/answer_latency.cpp
     src/arm_interlocks.cpp
+    src/round_trip.cpp
   PUBLIC_DEPS vigor_kinematics vigor_controller_link vigor_runtime_parameters Eigen3::Eigen Threads::Threads
   DEPS vigor_geometry spdlog::spdlog)

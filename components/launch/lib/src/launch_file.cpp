@@ -162,9 +162,38 @@ ProcessEntry parse_process(const Ctx& c, const YAML::Node& n, size_t index) {
   return p;
 }
 
-}  // namespace
+LaunchFile load(const std::string& path, const std::string& bin_dir,
+                std::vector<std::string>& including);
 
-LaunchFile load_launch_file(const std::string& path, const std::string& bin_dir) {
+// `include: [a.yaml, ...]`, relative to the including file: their processes come first, in order,
+// as if the files had been given before this one on the command line.
+void load_includes(const Ctx& c, const YAML::Node& list, LaunchFile& lf,
+                   std::vector<std::string>& including) {
+  if (!list.IsSequence()) fail(c, list, "include", "expected a list of launch files");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "include[" + std::to_string(i) + "]";
+    const std::filesystem::path rel = substitute(c, list[i], key, scalar(c, list[i], key));
+    const std::string path = (rel.is_absolute() ? rel : c.launch_dir / rel).lexically_normal();
+    if (!std::filesystem::exists(path)) fail(c, list[i], key, "'" + path + "' does not exist");
+    const std::string canonical = std::filesystem::canonical(path).string();
+    for (const auto& f : including) {
+      if (f == canonical) fail(c, list[i], key, "'" + path + "' includes itself");
+    }
+    LaunchFile inc = load(path, c.bin_dir, including);
+    if (lf.processes.empty() && !lf.domain_id && lf.env.empty()) {
+      inc.name = lf.name;
+      inc.path = lf.path;
+      lf = std::move(inc);
+    } else {
+      const std::string name = lf.name;
+      append(lf, inc);
+      lf.name = name;
+    }
+  }
+}
+
+LaunchFile load(const std::string& path, const std::string& bin_dir,
+                std::vector<std::string>& including) {
   Ctx c{path, std::filesystem::absolute(path).parent_path().string(), bin_dir};
   YAML::Node root;
   try {
@@ -175,18 +204,33 @@ LaunchFile load_launch_file(const std::string& path, const std::string& bin_dir)
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(path + ": expected a map with a 'processes' list");
-  check_keys(c, root, {"name", "domain", "env", "processes"}, "");
+  check_keys(c, root, {"name", "domain", "include", "env", "processes"}, "");
   LaunchFile lf;
   lf.path = path;
   lf.name = root["name"] ? scalar(c, root["name"], "name")
                          : std::filesystem::path(path).stem().string();
-  if (const auto d = root["domain"]) lf.domain_id = static_cast<int>(number(c, d, "domain", 0, 232));
-  if (const auto e = root["env"]) lf.env = env_map(c, e, "env");
+  if (const auto inc = root["include"]) {
+    including.push_back(std::filesystem::canonical(path).string());
+    load_includes(c, inc, lf, including);
+    including.pop_back();
+  }
+  const std::optional<int> included_domain = lf.domain_id;
+  if (const auto d = root["domain"]) {
+    lf.domain_id = static_cast<int>(number(c, d, "domain", 0, 232));
+    if (included_domain && *included_domain != *lf.domain_id) {
+      fail(c, d, "domain", "differs from the included files' " + std::to_string(*included_domain));
+    }
+  }
+  if (const auto e = root["env"]) {
+    for (const auto& [k, v] : env_map(c, e, "env")) lf.env[k] = v;
+  }
   const auto procs = root["processes"];
+  if (!procs && !lf.processes.empty()) return lf;  // only includes
   if (!procs || !procs.IsSequence() || procs.size() == 0) {
     throw ConfigError(path + ": processes: expected a non-empty list");
   }
   std::set<std::string> names;
+  for (const auto& p : lf.processes) names.insert(p.name);
   for (size_t i = 0; i < procs.size(); ++i) {
     auto p = parse_process(c, procs[i], i);
     if (!names.insert(p.name).second) {
@@ -195,6 +239,13 @@ LaunchFile load_launch_file(const std::string& path, const std::string& bin_dir)
     lf.processes.push_back(std::move(p));
   }
   return lf;
+}
+
+}  // namespace
+
+LaunchFile load_launch_file(const std::string& path, const std::string& bin_dir) {
+  std::vector<std::string> including;
+  return load(path, bin_dir, including);
 }
 
 void append(LaunchFile& into, const LaunchFile& more) {

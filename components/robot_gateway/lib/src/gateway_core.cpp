@@ -83,14 +83,51 @@ Outcome GatewayCore::refuse_screw(const std::string& reason) {
   return {Outcome::kRefused, reason};
 }
 
+std::string GatewayCore::staleness(const ScrewInput& screw, Nanoseconds now) {
+  if (!(params_.max_round_trip_ms > 0)) return "";
+  const auto trip = round_trips_.round_trip(screw.joint_state_stamp_ns, now);
+  if (!trip) {
+    return "it echoes no robot/joint_state this gateway published in the last seconds "
+           "(joint_state_stamp_ns " +
+           std::to_string(screw.joint_state_stamp_ns) + ")";
+  }
+  round_trip_max_ = std::max(round_trip_max_, *trip);
+  if (ms(*trip) > params_.max_round_trip_ms) {
+    return "round trip " + std::to_string(ms(*trip)) + " ms exceeds screw.max_round_trip_ms " +
+           std::to_string(params_.max_round_trip_ms);
+  }
+  return "";
+}
+
 Outcome GatewayCore::submit_screw(const ScrewInput& screw) {
   std::lock_guard lock(mutex_);
   if (auto why = screw_.refusal(screw); !why.empty()) return refuse_screw(why);
+  const Nanoseconds now = clock_.now();
+  const std::string stale = staleness(screw, now);
   if (modes_.source() != Source::kScrew) {
     return {Outcome::kIgnored, "not armed (" + to_string(modes_.mode()) + ")"};
   }
-  screw_.accept(screw.twist, clock_.now());
+  if (!stale.empty()) {
+    // Never acted on: a late command is one the servo computed from a view of the arm that no
+    // longer holds. The stop is latched at once, with the reason an engineer needs.
+    ++stale_;
+    apply(modes_.latch("stale screw: " + stale));
+    return {Outcome::kRefused, "stale: " + stale};
+  }
+  screw_.accept(screw.twist, now);
   return {};
+}
+
+void GatewayCore::joint_state_published(int64_t stamp_ns) {
+  std::lock_guard lock(mutex_);
+  round_trips_.published(stamp_ns, clock_.now());
+}
+
+double GatewayCore::take_round_trip_max_ms() {
+  std::lock_guard lock(mutex_);
+  const double out = round_trip_max_.count() < 0 ? -1.0 : ms(round_trip_max_);
+  round_trip_max_ = Nanoseconds(-1);
+  return out;
 }
 
 Outcome GatewayCore::arm() {
@@ -272,6 +309,7 @@ GatewayStatus GatewayCore::status() const {
   s.jacobian_condition = condition_;
   if (const auto& t = screw_.last_accepted()) s.command_age_ms = ms(clock_.now() - *t);
   s.commands_refused = refused_;
+  s.screws_stale = stale_;
   s.rearming_controller = modes_.rearming();
   return s;
 }

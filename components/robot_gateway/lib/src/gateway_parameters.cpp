@@ -27,6 +27,13 @@ void GatewayParameters::declare(runtime::Parameters& p) {
             "point at the base origin, base axes)");
   p.declare("screw.deadline_ms", deadline_ms, 100.0,
             "hold the last accepted screw this long, then a controlled stop, ms", Range{1, 10000});
+  p.declare("screw.max_round_trip_ms", max_round_trip_ms, 200.0,
+            "a screw must echo a robot/joint_state this gateway published at most this long "
+            "before the screw arrived (its joint_state_stamp_ns), else it is stale: a latched "
+            "stop when armed. Measured on this host's clock only, so it holds whatever the offset "
+            "between the hosts' clocks; bounds the one-way delay of the servo's command. 0: not "
+            "checked (a sender that does not echo is then accepted)",
+            Range{0, 10000});
   p.declare("screw.refuse_linear", refuse_linear, 1.0,
             "refuse (not saturate) a screw whose linear speed exceeds this, m/s", Range{0, 10});
   p.declare("screw.refuse_angular", refuse_angular, 3.0,

@@ -1,7 +1,9 @@
 #include "vigor/robot_sim/controller_server.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/syscall.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -22,11 +24,16 @@ uint64_t monotonic_ns() {
   return static_cast<uint64_t>(ts.tv_sec) * 1'000'000'000ULL + static_cast<uint64_t>(ts.tv_nsec);
 }
 
+// The system call itself, not libc's wrapper: robot_sim stands for the robot's own controller,
+// a computer of its own, so a clock offset preloaded into the control PC's processes (libfaketime
+// in tests/two_host_cell) must not reach its cycle. libfaketime's clock_nanosleep returns at once
+// for an absolute monotonic time, which turned the cycle into a busy loop.
 void sleep_until_ns(uint64_t t_ns) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000ULL);
   ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000ULL);
-  while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  while (::syscall(SYS_clock_nanosleep, CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0 &&
+         errno == EINTR) {
   }
 }
 

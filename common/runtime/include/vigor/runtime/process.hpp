@@ -35,6 +35,8 @@ struct ProcessSpec {
   // such children from a thread that lives as long as they should (Linux's PR_SET_PDEATHSIG
   // follows the thread, not the process).
   bool stop_with_parent = false;
+  // The child's stdin is a pipe that write_stdin() feeds (otherwise it inherits ours).
+  bool pipe_stdin = false;
 };
 
 struct ExitStatus {
@@ -57,11 +59,16 @@ class ChildProcess {
   std::optional<ExitStatus> poll();
   std::optional<ExitStatus> wait_for(std::chrono::milliseconds timeout);
   void send_signal(int sig);
+  // With ProcessSpec::pipe_stdin: writes to the child's stdin; false once it cannot (closed, or
+  // the child is gone: SIGPIPE must be ignored by the caller for that to return).
+  bool write_stdin(const std::string& text);
+  void close_stdin();
   // SIGTERM, then SIGKILL after `grace`; returns the exit status.
   ExitStatus stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
 
  private:
   pid_t pid_ = -1;
+  int stdin_fd_ = -1;
   std::optional<ExitStatus> status_;
   std::thread reader_;
   std::shared_ptr<std::atomic<bool>> reader_done_ = std::make_shared<std::atomic<bool>>(false);

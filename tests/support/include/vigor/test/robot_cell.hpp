@@ -130,6 +130,7 @@ class RobotCell {
                      for (double v : m.velocity()) fastest = std::max(fastest, std::abs(v));
                      std::lock_guard lock(mutex_);
                      joint_speed_ = fastest;
+                     joint_stamp_ = m.header().stamp_ns();
                    }),
         screw_sub_(participant_, "robot/cmd_screw", QosKind::kCommand,
                    [this](const msg::VelocityScrew& m, const runtime::SampleMeta&) {
@@ -212,14 +213,23 @@ class RobotCell {
     }
   }
 
-  void publish_screw(const std::array<double, 6>& twist, const std::string& frame = "camera") {
+  // Echoes the newest joint state heard, as the servos do (the gateway's round trip), unless
+  // `echo` names another stamp.
+  void publish_screw(const std::array<double, 6>& twist, const std::string& frame = "camera",
+                     std::optional<int64_t> echo = std::nullopt) {
     msg::VelocityScrew s;
+    s.joint_state_stamp_ns(echo ? *echo : newest_joint_stamp());
     s.header().stamp_ns(runtime::now_ns());
     s.header().frame_id(frame);
     s.header().seq(++screw_seq_);
     s.linear({twist[0], twist[1], twist[2]});
     s.angular({twist[3], twist[4], twist[5]});
     screw_pub_.publish(s);
+  }
+
+  int64_t newest_joint_stamp() {
+    std::lock_guard lock(mutex_);
+    return joint_stamp_;
   }
 
   std::optional<msg::RobotStatus> status() {
@@ -300,6 +310,7 @@ class RobotCell {
   std::vector<ReceivedScrew> screws_;
   runtime::Subscriber<msg::RobotStatus> status_sub_;
   double joint_speed_ = 0;
+  int64_t joint_stamp_ = 0;
   std::map<std::string, double> stats_;
   runtime::Subscriber<msg::Health> health_sub_;
   runtime::Subscriber<msg::JointState> joint_sub_;

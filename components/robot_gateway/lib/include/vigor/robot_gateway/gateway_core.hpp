@@ -15,17 +15,18 @@
 #include <mutex>
 #include <string>
 
-#include "vigor/runtime/priority_inheriting_mutex.hpp"
+#include "vigor/controller_link/protocol.hpp"
 #include "vigor/robot_gateway/clock.hpp"
 #include "vigor/robot_gateway/gateway_parameters.hpp"
 #include "vigor/robot_gateway/jog_source.hpp"
 #include "vigor/robot_gateway/mode_machine.hpp"
 #include "vigor/robot_gateway/motion_guards.hpp"
 #include "vigor/robot_gateway/move_to_source.hpp"
+#include "vigor/robot_gateway/round_trip.hpp"
 #include "vigor/robot_gateway/screw_mapper.hpp"
 #include "vigor/robot_gateway/screw_source.hpp"
 #include "vigor/robot_gateway/stop_ramp_source.hpp"
-#include "vigor/controller_link/protocol.hpp"
+#include "vigor/runtime/priority_inheriting_mutex.hpp"
 
 namespace vigor::robot_gateway {
 
@@ -39,6 +40,7 @@ struct GatewayStatus {
   double jacobian_condition = 0;
   double command_age_ms = -1;  // age of the last accepted screw, -1 when none
   uint64_t commands_refused = 0;
+  uint64_t screws_stale = 0;  // arrived later than screw.max_round_trip_ms after their echo
   bool rearming_controller = false;
 };
 
@@ -68,6 +70,11 @@ class GatewayCore {
   Outcome jog_cartesian(const Twist& base_twist);   // flange twist in the base frame; repeat
   Outcome move_to(const JointVector& goal);         // rad
 
+  // robot/joint_state stamped `stamp_ns` was published now: a screw echoing it is timed by it.
+  void joint_state_published(int64_t stamp_ns);
+  // The longest round trip of a screw since the last call, ms (-1: none).
+  double take_round_trip_max_ms();
+
   // The controller link.
   void on_connected(uint32_t cycle_period_ns);
   void on_disconnected(const std::string& reason);
@@ -80,6 +87,8 @@ class GatewayCore {
  private:
   void apply(const Transition& t);  // after the mode machine acted
   Outcome refuse_screw(const std::string& reason);
+  // "" or why `screw` is too old to act on (screw.max_round_trip_ms).
+  std::string staleness(const ScrewInput& screw, Nanoseconds now);
   MotionDemand drive(Source source, Nanoseconds now) const;  // what `source` wants this cycle
   MotionDemand demand(Nanoseconds now);  // the active source's, its event acted on
   GuardedVelocity guarded(const MotionDemand& demand) const;
@@ -104,6 +113,9 @@ class GatewayCore {
   uint32_t active_limits_ = 0;
   double condition_ = 0;
   uint64_t refused_ = 0;
+  RoundTripClock round_trips_;
+  uint64_t stale_ = 0;
+  Nanoseconds round_trip_max_{-1};
   Nanoseconds last_refusal_log_{0};
   uint64_t refusals_since_log_ = 0;
 };

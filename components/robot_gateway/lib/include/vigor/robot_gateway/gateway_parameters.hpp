@@ -26,6 +26,7 @@ struct GatewayParameters {
   // Screw input
   std::string screw_frame;                             // the only frame id accepted: kCameraFrame or kBaseFrame
   double deadline_ms = 0;                              // hold the last screw this long, then stop
+  double max_round_trip_ms = 0;                        // older screws latch a stop; 0: not checked
   double refuse_linear = 0;                            // m/s: a screw faster than this is refused
   double refuse_angular = 0;                           // rad/s
   std::vector<double> camera_from_flange_translation;  // m, calibration (paper §2.6)

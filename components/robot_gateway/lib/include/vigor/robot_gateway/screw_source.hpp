@@ -16,6 +16,7 @@ namespace vigor::robot_gateway {
 struct ScrewInput {
   std::string frame_id;
   Twist twist = Twist::Zero();  // (v, w), the camera's body twist
+  int64_t joint_state_stamp_ns = 0;  // the newest robot/joint_state the sender had (round_trip.hpp)
 };
 
 class ScrewSource {
