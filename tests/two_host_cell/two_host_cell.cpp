@@ -77,11 +77,15 @@ std::map<std::string, std::string> TwoHostCell::environment(Host h) const {
   // deadlines and latencies run on the monotonic clock.
   const auto offset = options_.clock_offset.find(h);
   if (offset != options_.clock_offset.end() && !offset->second.empty()) {
-    env["LD_PRELOAD"] = kFaketimeLibrary;
-    env["FAKETIME"] = offset->second;
-    env["FAKETIME_DONT_FAKE_MONOTONIC"] = "1";
+    env.emplace("LD_PRELOAD", kFaketimeLibrary);
+    env.emplace("FAKETIME", offset->second);
+    env.emplace("FAKETIME_DONT_FAKE_MONOTONIC", "1");
   }
-  if (options_.discovery_server) env["ROS_DISCOVERY_SERVER"] = net_.control_address() + ":11811";
+  if (options_.discovery_server) {
+    std::string server = net_.control_address();
+    server += ":11811";  // (not address + ":11811": a false -Wrestrict of GCC 12)
+    env["ROS_DISCOVERY_SERVER"] = server;
+  }
   return env;
 }
 
