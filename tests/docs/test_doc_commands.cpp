@@ -116,6 +116,12 @@ const std::map<std::string, std::string> kHelpInstead = {
      "500 kills 3-6 s apart and 20 launcher restarts: about 45 minutes (its short form is "
      "tests/experiments/test_crash_recovery)"},
     {"build/bin/vigor_experiment control_jitter --json", "two cases of 60 s each: over 2 minutes"},
+    {"build/bin/vigor_experiment two_host_faults --json --runs 3",
+     "nine faults three times on the cell across two network namespaces (root): about 7 "
+     "minutes (its short form is tests/two_host_cell/test_two_host_faults)"},
+    {"build/bin/vigor_bench_two_host --json",
+     "makes network namespaces (root) and runs three cases of 10 s; its short form is "
+     "tests/bench/two_host/test_bench_two_host"},
     {"build/bin/vigor_experiment fixed_loop_rate --json",
      "three rates of 20 s each with five processes started for each: over a minute, and its "
      "figures depend on the load"},

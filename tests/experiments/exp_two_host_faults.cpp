@@ -68,8 +68,11 @@ std::vector<Fault> faults() {
        [](auto& n, auto&) { n.set_link_up(true); }, true},
       {"vision_pc_killed", false, [](auto&, auto& c) { c.kill(Host::kVision); }, 1000ms,
        [](auto&, auto& c) { c.start(Host::kVision); }, true},
+      // robot_sim is a process of the control PC's launch, so it dies with it: there is no arm
+      // left to stop (a real controller survives its PC: gateway_restarted shows what it does
+      // when its client goes). What is measured is the recovery.
       {"control_pc_killed", false, [](auto&, auto& c) { c.kill(Host::kControl); }, 1000ms,
-       [](auto&, auto& c) { c.start(Host::kControl); }, true},
+       [](auto&, auto& c) { c.start(Host::kControl); }, false},
       {"gateway_restarted", true,
        [](auto&, auto& c) { c.kill_process(Host::kControl, "robot_gateway"); }, 500ms, none, true},
   };
@@ -162,6 +165,13 @@ class Session {
     r["stopped"] = stop.stopped;
     r["stop_reason"] = stop.reason;
     r["stop_onset_ms"] = stop.onset_ms;
+    if (f.name == "gateway_restarted") {
+      // The gateway is gone: the controller stops by itself when its client is lost (or after
+      // its watchdog's 5 cycles), which robot_sim reports on its log.
+      const auto line = cell_.line_time(Host::kControl, "[warning] robot_sim: client", t_fault);
+      r["stop_onset_ms"] = line ? static_cast<double>(*line - t_fault) * 1e-6 : -1.0;
+      r["stopped"] = line.has_value();
+    }
     r["moved_on_stale"] = stop.moved_on_stale;
     r["stayed_stopped"] = mode_before_rearm != kArmed || !f.stops;
     const auto last = control_.last_joints();

@@ -13,3 +13,9 @@ vigor_add_gtest(test_two_host_cell SOURCES test_two_host_cell.cpp DEPS vigor_two
   LABELS integration safety TIMEOUT 900 RUN_SERIAL)
 add_dependencies(test_two_host_cell vigor vigor_cell_probe vigor_link_delay robot_sim
   robot_gateway sim_camera edge_tracker pose_servo eye_in_hand_demo vigor_record)
+
+# vigor_experiment two_host_faults --set short=1: the faults CI runs (a few minutes).
+vigor_add_gtest(test_two_host_faults SOURCES test_two_host_faults.cpp
+  DEPS vigor_two_host_network vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
+  LABELS integration safety TIMEOUT 900 RUN_SERIAL)
+add_dependencies(test_two_host_faults vigor_experiment)

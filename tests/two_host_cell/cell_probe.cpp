@@ -29,8 +29,9 @@ using namespace vigor;
 using nlohmann::json;
 
 std::mutex out_mutex;
-void emit(json j) {
-  j["t"] = runtime::monotonic_ns();
+// `t`: when it happened, if not now.
+void emit(json j, int64_t t = 0) {
+  j["t"] = t != 0 ? t : runtime::monotonic_ns();
   std::lock_guard lock(out_mutex);
   std::cout << j.dump() << '\n' << std::flush;
 }
@@ -163,8 +164,10 @@ int main(int argc, char** argv) {
         c.text(text);
       }
       c.values(values);
+      // Stamped before the write: a reader on this host may have it before publish() returns.
+      const int64_t before = runtime::monotonic_ns();
       commands.publish(c);
-      emit({{"e", "sent"}, {"action", static_cast<int>(it->second)}, {"seq", seq}});
+      emit({{"e", "sent"}, {"action", static_cast<int>(it->second)}, {"seq", seq}}, before);
     }
   } catch (const std::exception& e) {
     spdlog::error("cell_probe: {}", e.what());

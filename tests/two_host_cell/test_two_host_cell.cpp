@@ -113,6 +113,28 @@ TEST_F(TwoHostCellTest, ConvergesAcrossTheLinkWithTheClocksHalfASecondApart) {
   }
 }
 
+// The discovery-server variant of docs/deployment.md: `fastdds discovery` on the control PC and
+// ROS_DISCOVERY_SERVER for every process on both hosts.
+TEST_F(TwoHostCellTest, ConvergesWithDiscoveryThroughAServerOnTheControlPC) {
+  TwoHostNetwork net(network_options("d"));
+  TwoHostCellOptions o;
+  o.domain = domain_id();
+  o.run_dir = run_dir("d");
+  o.discovery_server = true;
+  TwoHostCell cell(net, o);
+  cell.start(Host::kControl);
+  ASSERT_TRUE(HostProbe::wait([&] { return cell.probe(Host::kVision).mode() == kDisarmed; }, 30s))
+      << cell.launcher_output(Host::kControl);
+  cell.start(Host::kVision, {source_dir() + "/deploy/demo-eye-in-hand.yaml"});
+  const auto exit = cell.wait_exit(Host::kVision, 180s);
+  const std::string output = cell.launcher_output(Host::kVision);
+  ASSERT_TRUE(exit.has_value()) << output;
+  EXPECT_TRUE(exit->success()) << exit->describe() << "\n" << output;
+  const auto result = demo_result(output);
+  ASSERT_TRUE(result.has_value()) << output;
+  EXPECT_TRUE(result->value("converged", false)) << result->dump();
+}
+
 TEST_F(TwoHostCellTest, WithTheLinkDownNothingArrivesAndTheArmStopsUntilRearmed) {
   TwoHostNetwork net(network_options("l"));
   TwoHostCellOptions o;

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "vigor/runtime/time.hpp"
 #include "vigor/test/test_env.hpp"
 
 namespace vigor::test {
@@ -96,8 +97,10 @@ void TwoHostCell::start(Host h, const std::vector<std::string>& more_launch_file
   if (s.launcher) throw std::logic_error(std::string(to_string(h)) + " already started");
   if (h == Host::kControl && options_.discovery_server && !discovery_server_) {
     runtime::ProcessSpec ds;
+    // The server itself (the `fastdds discovery` wrapper forks it and leaves it behind, holding
+    // our pipe, when the wrapper is killed), with the shipped profile.
     ds.argv = net_.on_control(
-        {"fastdds", "discovery", "-i", "0", "-l", net_.control_address(), "-p", "11811"});
+        {"fast-discovery-server", "-x", source_dir() + "/deploy/dds/discovery-server.xml"});
     ds.on_line = [](const std::string&) {};
     discovery_server_ = std::make_unique<runtime::ChildProcess>(std::move(ds));
   }
@@ -110,7 +113,7 @@ void TwoHostCell::start(Host h, const std::vector<std::string>& more_launch_file
   spec.env = environment(h);
   spec.on_line = [this, h](const std::string& line) {
     std::lock_guard lock(lines_mutex_);
-    side(h).lines.push_back(line);
+    side(h).lines.emplace_back(runtime::monotonic_ns(), line);
   };
   s.launcher = std::make_unique<runtime::ChildProcess>(std::move(spec));
 }
@@ -164,8 +167,20 @@ HostProbe& TwoHostCell::probe(Host h) { return *side(h).probe; }
 std::string TwoHostCell::launcher_output(Host h) const {
   std::lock_guard lock(lines_mutex_);
   std::string out;
-  for (const auto& l : side(h).lines) out += l + "\n";
+  for (const auto& [t, l] : side(h).lines) {
+    out += l;
+    out += '\n';
+  }
   return out;
+}
+
+std::optional<int64_t> TwoHostCell::line_time(Host h, const std::string& text,
+                                              int64_t since) const {
+  std::lock_guard lock(lines_mutex_);
+  for (const auto& [t, l] : side(h).lines) {
+    if (t >= since && l.find(text) != std::string::npos) return t;
+  }
+  return std::nullopt;
 }
 
 }  // namespace vigor::test

@@ -48,6 +48,9 @@ class TwoHostCell {
 
   HostProbe& probe(Host h);
   std::string launcher_output(Host h) const;
+  // When the host's launcher printed the first line at or after `since` that contains `text`
+  // (monotonic ns, as it reached this process).
+  std::optional<int64_t> line_time(Host h, const std::string& text, int64_t since) const;
   std::vector<std::string> on(Host h, std::vector<std::string> argv) const;
   std::map<std::string, std::string> environment(Host h) const;
   const std::string& profiles(Host h) const;
@@ -57,7 +60,7 @@ class TwoHostCell {
     std::string profiles, launch_file;
     std::unique_ptr<runtime::ChildProcess> launcher;
     std::unique_ptr<HostProbe> probe;
-    std::vector<std::string> lines;
+    std::vector<std::pair<int64_t, std::string>> lines;
   };
   Side& side(Host h) { return h == Host::kVision ? vision_ : control_; }
   const Side& side(Host h) const { return h == Host::kVision ? vision_ : control_; }

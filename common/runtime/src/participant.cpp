@@ -1,12 +1,13 @@
 #include "vigor/runtime/participant.hpp"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
-#include <spdlog/spdlog.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <set>
 
@@ -65,6 +66,24 @@ void load_profiles_once(const std::string& path) {
   }
   loaded.insert(path);
 }
+// ROS_DISCOVERY_SERVER ("ip:port;ip:port", a server's place in the list its id, as `fastdds
+// discovery -i`): the participant is a client of those servers. Fast DDS 2.9 reads the variable
+// itself only for a participant made with the default QoS, never for one from a profile, so it
+// is applied here, to every participant, whatever its profile.
+void apply_discovery_server(DomainParticipantQos& qos) {
+  const char* env = std::getenv("ROS_DISCOVERY_SERVER");
+  if (!env || !*env) return;
+  eprosima::fastdds::rtps::RemoteServerList_t servers;
+  if (!eprosima::fastdds::rtps::load_environment_server_info(servers) || servers.empty()) {
+    throw DdsError(std::string("ROS_DISCOVERY_SERVER '") + env +
+                   "': expected ip:port (default port 11811), several separated by ';'");
+  }
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers = servers;
+  spdlog::debug("discovery through the server(s) {}", env);
+}
+
 }  // namespace
 
 Participant::Participant(ParticipantOptions options)
@@ -79,6 +98,7 @@ Participant::Participant(ParticipantOptions options)
     }
   }
   qos.name(name_);
+  apply_discovery_server(qos);
   participant_ = factory->create_participant(domain_id_, qos);
   if (!participant_) {
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain_id_));
