@@ -130,9 +130,16 @@ class Session {
   json run(const Fault& f, const std::vector<double>& target, const std::vector<double>& away,
            int index) {
     json r = {{"fault", f.name}};
-    if (!recover(target) || !move(away)) return r;
+    auto setup_failed = [&](const char* what) {
+      // A stop before the fault (on this VM: the controller's watchdog when a real-time thread
+      // waited too long) is not the fault's: the run is counted apart, with the gateway's reason.
+      r["setup_failed"] = std::string(what) + " (gateway: " + control_.stop_reason() + ")";
+      return r;
+    };
+    if (!recover(target)) return setup_failed("recovery");
+    if (!move(away)) return setup_failed("the move away");
     vision_.send("arm");
-    if (!wait("ARMED", 10s, [&] { return control_.mode() == kArmed; })) return r;
+    if (!wait("ARMED", 10s, [&] { return control_.mode() == kArmed; })) return setup_failed("ARM");
     std::this_thread::sleep_for(800ms);  // the servo drives the arm
     const int64_t t_fault = runtime::monotonic_ns();
     f.begin(net_, cell_);
@@ -189,11 +196,21 @@ class Session {
     // The operator re-arms: CLEAR, then ARM, and the servo brings the camera home.
     bool converged = false;
     if (recover(target)) {
+      const int64_t t_arm = runtime::monotonic_ns();
       vision_.send("arm");
-      converged =
-          wait("ARMED", 10s, [&] { return control_.mode() == kArmed; }) &&
-          wait("converged", 60s, [&] { return vision_.stat("pose_servo", "converged") == 1; });
+      // A heartbeat of the servo's after the ARM says converged (not one from before it).
+      const auto converged_since_arm = [&] {
+        for (const auto& h : vision_.events("health", t_arm)) {
+          if (h.value("name", "") == "pose_servo" && h["stats"].value("converged", 0.0) == 1) {
+            return true;
+          }
+        }
+        return false;
+      };
+      converged = wait("ARMED", 10s, [&] { return control_.mode() == kArmed; }) &&
+                  wait("converged", 60s, converged_since_arm);
       vision_.send("disarm");
+      wait("DISARMED", 10s, [&] { return control_.mode() == kDisarmed; });
     }
     r["converged_after_rearm"] = converged;
     vision_.forget();
@@ -252,13 +269,18 @@ json two_host_faults(const ExperimentOptions& options) {
     std::vector<double> onsets, op_ms, rediscovery;
     int stopped = 0, moved_on_stale = 0, stayed = 0, converged = 0, at_rest = 0,
         converged_during = 0;
-    for (int run = 0; run < runs; ++run) {
-      spdlog::info("two_host_faults: {} run {}/{}", f.name, run + 1, runs);
+    json setup_failures = json::array();
+    int completed = 0;
+    for (int attempts = 0; completed < runs && attempts < 2 * runs; ++attempts) {
+      spdlog::info("two_host_faults: {} run {}/{}", f.name, completed + 1, runs);
       const json r = s.run(f, target, away, ++index);
-      if (!r.contains("stopped")) {
-        spdlog::error("two_host_faults: {} run {} could not be set up", f.name, run + 1);
+      if (r.contains("setup_failed")) {
+        spdlog::warn("two_host_faults: {} run {} could not be set up: {}; again", f.name,
+                     completed + 1, r["setup_failed"].get<std::string>());
+        setup_failures.push_back(r["setup_failed"]);
         continue;
       }
+      ++completed;
       stopped += r["stopped"].get<bool>();
       if (r["stop_onset_ms"].get<double>() >= 0) onsets.push_back(r["stop_onset_ms"]);
       moved_on_stale += r["moved_on_stale"].get<int>();
@@ -270,6 +292,8 @@ json two_host_faults(const ExperimentOptions& options) {
       converged_during += r["converged_during_fault"].get<bool>();
       summary["last_stop_reason"] = r["stop_reason"];
     }
+    summary["setup_failures"] = setup_failures;
+    summary["runs_completed"] = completed;
     summary["stopped_runs"] = stopped;
     summary["must_stop"] = f.stops;
     summary["stop_onset_p50_ms"] = percentile(onsets, 0.5);
@@ -280,7 +304,7 @@ json two_host_faults(const ExperimentOptions& options) {
     summary["operator_stop_delivered"] = static_cast<int>(op_ms.size());
     summary["operator_stop_max_ms"] = percentile(op_ms, 1.0);
     summary["rediscovery_max_s"] = percentile(rediscovery, 1.0);
-    summary["converged_after_rearm"] = converged == runs;
+    summary["converged_after_rearm"] = completed == runs && converged == runs;
     summary["converged_during_fault_runs"] = converged_during;
     summary["parameters"] = options.parameters_json();
     out.push_back(summary);

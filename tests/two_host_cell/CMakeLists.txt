@@ -19,3 +19,6 @@ vigor_add_gtest(test_two_host_faults SOURCES test_two_host_faults.cpp
   DEPS vigor_two_host_network vigor_runtime_process vigor_test_support nlohmann_json::nlohmann_json
   LABELS integration safety TIMEOUT 900 RUN_SERIAL)
 add_dependencies(test_two_host_faults vigor_experiment)
+
+vigor_add_gtest(test_systemd_units SOURCES test_systemd_units.cpp
+  DEPS vigor_runtime_process vigor_test_support LABELS unit)

@@ -41,6 +41,7 @@ TEST(TwoHostFaults, EveryFaultStopsTheArmInTimeAndTheCellRecovers) {
   for (const auto& [name, f] : faults) {
     SCOPED_TRACE(name + ": " + f.dump());
     const int runs = f.at("runs");
+    EXPECT_EQ(f.at("runs_completed").get<int>(), runs);
     EXPECT_EQ(f.at("stopped_runs").get<int>(), runs);
     // 100 ms deadline + a 4 ms cycle, and the status's delivery to the probe on the same host.
     EXPECT_GE(f.at("stop_onset_max_ms").get<double>(), 0.0);
