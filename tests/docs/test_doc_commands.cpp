@@ -119,6 +119,12 @@ const std::map<std::string, std::string> kHelpInstead = {
     {"build/bin/vigor_experiment two_host_faults --json --runs 3",
      "nine faults three times on the cell across two network namespaces (root): about 7 "
      "minutes (its short form is tests/two_host_cell/test_two_host_faults)"},
+    // docs/topics.md
+    {"CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/>"
+     "</Interfaces></General>' build/bin/vigor_cyclone_echo --domain 0 --topic tracker/pose "
+     "--type TrackedPose --count 5",
+     "reads a running cell on domain 0 (deploy/cell-eye-in-hand.yaml): "
+     "tests/interop/test_cyclone_interop runs it against one"},
     {"build/bin/vigor_bench_two_host --json",
      "makes network namespaces (root) and runs three cases of 10 s; its short form is "
      "tests/bench/two_host/test_bench_two_host"},

@@ -22,10 +22,12 @@
 
 #include "experiment_registry.hpp"
 #include "scenes.hpp"
+#include "tracker_runs.hpp"
 
 using nlohmann::json;
 using namespace vigor;
 using experiments::ExperimentOptions;
+using experiments::image_distance;
 
 namespace {
 
@@ -39,19 +41,6 @@ struct SpeedRun {
   std::string failure;
   double max_image_motion_px = 0;
 };
-
-double image_motion(const scene::Model& model, const geometry::CameraModel& camera,
-                    const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  double sum = 0;
-  int n = 0;
-  for (const Eigen::Vector3d& v : model.vertices) {
-    Eigen::Vector2d pa, pb;
-    if (!camera.project(a * v, pa) || !camera.project(b * v, pb)) continue;
-    sum += (pa - pb).squaredNorm();
-    ++n;
-  }
-  return n ? std::sqrt(sum / n) : 0;
-}
 
 SpeedRun run(const scene::Model& model, const geometry::CameraModel& camera,
              const Eigen::Isometry3d& centre, double peak_rad_s, const std::string& prediction) {
@@ -81,7 +70,7 @@ SpeedRun run(const scene::Model& model, const geometry::CameraModel& camera,
   for (size_t i = 0; i < truth.size(); ++i) {
     if (i > 0)
       r.max_image_motion_px =
-          std::max(r.max_image_motion_px, image_motion(model, camera, truth[i], truth[i - 1]));
+          std::max(r.max_image_motion_px, image_distance(model, camera, truth[i], truth[i - 1]));
     const auto result = tracker.track(renderer.render(truth[i]).image,
                                       static_cast<int64_t>(std::llround(i * 1e9 / kRateHz)));
     if (!r.followed) continue;

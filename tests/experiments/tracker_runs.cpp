@@ -26,7 +26,8 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5))];
 }
 
-// RMS image distance between the model's vertices seen from two poses (px).
+}  // namespace
+
 double image_distance(const scene::Model& model, const geometry::CameraModel& camera,
                       const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   double sum = 0;
@@ -42,8 +43,6 @@ double image_distance(const scene::Model& model, const geometry::CameraModel& ca
   }
   return n ? std::sqrt(sum / n) : 0;
 }
-
-}  // namespace
 
 std::vector<cv::Mat> read_frames(const VispSequence& sequence) {
   std::vector<cv::Mat> images;

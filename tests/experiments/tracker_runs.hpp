@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+#include <vigor/geometry/camera_model.hpp>
 #include <vigor/scene/model.hpp>
 
 #include "visp_data.hpp"
@@ -38,6 +39,11 @@ SequenceRun run_ours(const VispSequence& sequence, const std::vector<cv::Mat>& i
 SequenceRun run_visp(const VispSequence& sequence, const std::vector<cv::Mat>& images,
                      const Eigen::Isometry3d& start);
 bool have_visp();
+
+// How far the model's image moved between two poses: the RMS image distance of its edges' ends
+// (px). A file's points that no face uses (a ViSP cylinder's axis) are not the object.
+double image_distance(const scene::Model& model, const geometry::CameraModel& camera,
+                      const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
 
 // One result object (the experiments' output format) over one or more runs from the same kind
 // of start; `reference`, when given, is another tracker's run on the same frames (agreement).

@@ -23,6 +23,7 @@ struct GateRun {
   int tracking_frames = 0, lost_frames = 0;
   TrackResult last;
   Verification confirmed_by;  // of the frame that turned TRACKING
+  int first_hypothesis = -1;  // the start hypothesis the first frame kept
   std::string reasons;        // the distinct reasons seen
 };
 
@@ -34,6 +35,7 @@ GateRun run(const EdgeTrackerConfig& config, const Eigen::Isometry3d& start, con
   GateRun r;
   for (int i = 0; i < frames; ++i) {
     r.last = tracker.track(image);
+    if (i == 0) r.first_hypothesis = r.last.hypothesis;
     if (r.last.status == TrackStatus::kTracking && r.tracking_frames++ == 0) {
       r.confirmed_by = r.last.verification;
     }
@@ -153,6 +155,8 @@ TEST_F(VerificationGate, AStartBeyondTheSearchRangeIsBroughtInByAShiftedHypothes
   const GateRun with = run({}, start, image_, 6);
   EXPECT_EQ(with.last.status, TrackStatus::kTracking) << with.reasons;
   EXPECT_LT(error_mm(with.last.camera_from_object), 0.2);
+  // The start shifted 24 px the other way (-x, the third hypothesis) is the one that was kept.
+  EXPECT_EQ(with.first_hypothesis, 2);
   EdgeTrackerConfig single;
   single.initialisation.hypotheses = 1;
   const GateRun without = run(single, start, image_, 6);

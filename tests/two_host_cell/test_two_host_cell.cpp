@@ -49,6 +49,20 @@ std::optional<nlohmann::json> demo_result(const std::string& output) {
   return out;
 }
 
+// Runs the paper's experiment (eye_in_hand_demo, deploy/demo-eye-in-hand.yaml) on the vision
+// PC, the control PC being up, and checks that it converged; `result` is its JSON line.
+void run_demo(TwoHostCell& cell, nlohmann::json& result) {
+  cell.start(Host::kVision, {source_dir() + "/deploy/demo-eye-in-hand.yaml"});
+  const auto exit = cell.wait_exit(Host::kVision, 180s);
+  const std::string output = cell.launcher_output(Host::kVision);
+  ASSERT_TRUE(exit.has_value()) << output;
+  EXPECT_TRUE(exit->success()) << exit->describe() << "\n" << output;
+  const auto line = demo_result(output);
+  ASSERT_TRUE(line.has_value()) << output;
+  result = *line;
+  EXPECT_TRUE(result.value("converged", false)) << result.dump();
+}
+
 // A stop: a latched one (FAULT), or one ramping down with a reason (a DISARM ramps without one).
 bool stopped_or_latched(const nlohmann::json& status) {
   const int m = status.value("mode", -1);
@@ -80,15 +94,9 @@ TEST_F(TwoHostCellTest, ConvergesAcrossTheLinkWithTheClocksHalfASecondApart) {
         << "the vision PC never heard the gateway\n"
         << cell.launcher_output(Host::kControl);
     const auto before = net.counters();
-    cell.start(Host::kVision, {source_dir() + "/deploy/demo-eye-in-hand.yaml"});
-    const auto exit = cell.wait_exit(Host::kVision, 180s);
-    const std::string output = cell.launcher_output(Host::kVision);
-    ASSERT_TRUE(exit.has_value()) << output;
-    EXPECT_TRUE(exit->success()) << exit->describe() << "\n" << output;
-    const auto result = demo_result(output);
-    ASSERT_TRUE(result.has_value()) << output;
-    EXPECT_TRUE(result->value("converged", false)) << result->dump();
-    EXPECT_EQ(result->value("lost_frames", -1.0), 0.0) << result->dump();
+    nlohmann::json result;
+    ASSERT_NO_FATAL_FAILURE(run_demo(cell, result));
+    EXPECT_EQ(result.value("lost_frames", -1.0), 0.0) << result.dump();
 
     // The gateway saw no stale screw, and its round trips were a LAN's, not half a second.
     HostProbe& control = cell.probe(Host::kControl);
@@ -125,14 +133,8 @@ TEST_F(TwoHostCellTest, ConvergesWithDiscoveryThroughAServerOnTheControlPC) {
   cell.start(Host::kControl);
   ASSERT_TRUE(HostProbe::wait([&] { return cell.probe(Host::kVision).mode() == kDisarmed; }, 30s))
       << cell.launcher_output(Host::kControl);
-  cell.start(Host::kVision, {source_dir() + "/deploy/demo-eye-in-hand.yaml"});
-  const auto exit = cell.wait_exit(Host::kVision, 180s);
-  const std::string output = cell.launcher_output(Host::kVision);
-  ASSERT_TRUE(exit.has_value()) << output;
-  EXPECT_TRUE(exit->success()) << exit->describe() << "\n" << output;
-  const auto result = demo_result(output);
-  ASSERT_TRUE(result.has_value()) << output;
-  EXPECT_TRUE(result->value("converged", false)) << result->dump();
+  nlohmann::json result;
+  run_demo(cell, result);
 }
 
 TEST_F(TwoHostCellTest, WithTheLinkDownNothingArrivesAndTheArmStopsUntilRearmed) {

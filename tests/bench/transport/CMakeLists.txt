@@ -4,4 +4,5 @@ if(NOT VIGOR_BUILD_BENCHMARKS)
 endif()
 vigor_add_executable(vigor_bench_transport
   SOURCES main.cpp cases.cpp frame_sources.cpp memcpy_reference.cpp peer.cpp sender.cpp
-  DEPS vigor_runtime vigor_runtime_process CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+  DEPS vigor_runtime vigor_runtime_process vigor_test_support CLI11::CLI11 nlohmann_json::nlohmann_json
+       spdlog::spdlog)

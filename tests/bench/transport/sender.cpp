@@ -14,6 +14,7 @@
 #include "vigor/runtime/process.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
+#include "vigor/test/pacer.hpp"
 
 namespace vigor::bench {
 
@@ -52,27 +53,7 @@ class AckLog {
   std::atomic<uint64_t> acked_{0};
 };
 
-// Fixed-rate ticks; after an overrun it restarts from now instead of bursting to catch up.
-class Pacer {
- public:
-  explicit Pacer(double rate_hz)
-      : period_(std::chrono::duration_cast<Clock::duration>(
-            std::chrono::duration<double>(1.0 / rate_hz))),
-        next_(Clock::now()) {}
-  void wait() {
-    next_ += period_;
-    const auto now = Clock::now();
-    if (next_ < now) {
-      next_ = now;
-    } else {
-      std::this_thread::sleep_until(next_);
-    }
-  }
-
- private:
-  Clock::duration period_;
-  Clock::time_point next_;
-};
+using test::Pacer;
 
 bool wait_until(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
   const auto until = Clock::now() + timeout;

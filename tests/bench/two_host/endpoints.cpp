@@ -22,6 +22,7 @@
 #include "vigor/runtime/stop_signal.hpp"
 #include "vigor/runtime/subscriber.hpp"
 #include "vigor/runtime/time.hpp"
+#include "vigor/test/pacer.hpp"
 
 namespace vigor::bench::two_host {
 
@@ -55,31 +56,7 @@ ordered_json percentile_us(const std::vector<int64_t>& sorted, double p) {
   return us(static_cast<double>(sorted[std::clamp<size_t>(rank, 1, sorted.size()) - 1]));
 }
 
-// Fixed-rate ticks; after an overrun it restarts from now instead of bursting to catch up
-// (a burst would measure the queue, not the path).
-class Pacer {
- public:
-  explicit Pacer(double rate_hz)
-      : period_(std::chrono::duration_cast<Clock::duration>(
-            std::chrono::duration<double>(1.0 / rate_hz))),
-        next_(Clock::now()) {}
-  void wait() {
-    next_ += period_;
-    const auto now = Clock::now();
-    if (next_ < now) {
-      next_ = now;
-      ++overruns_;
-    } else {
-      std::this_thread::sleep_until(next_);
-    }
-  }
-  uint64_t overruns() const { return overruns_; }
-
- private:
-  Clock::duration period_;
-  Clock::time_point next_;
-  uint64_t overruns_ = 0;
-};
+using test::Pacer;
 
 // Polls until `condition` or a stop request; throws after `timeout`.
 void wait_for(const std::function<bool()>& condition, std::chrono::seconds timeout,

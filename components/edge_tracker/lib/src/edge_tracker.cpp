@@ -307,6 +307,16 @@ TrackResult EdgeTracker::initialising_frame(const cv::Mat& gray,
   }
   measurements_.swap(best_measurements_);
   weights_ = best->solution.weights;
+  if (best_index != 0) {
+    // Where the start was off, for the integrator commissioning `initial_pose`.
+    static constexpr const char* kMoves[] = {"",   "right",    "left",    "down",
+                                             "up", "turned +", "turned -"};
+    const bool turned = best_index >= 5;
+    spdlog::info("edge tracker: the start fitted best moved {} {} {} in the image",
+                 kMoves[best_index],
+                 turned ? config_.initialisation.roll_deg : config_.initialisation.range_px,
+                 turned ? "deg" : "px");
+  }
   if (best_quality.lost) {
     TrackResult result = lost(best_quality.reason);
     result.nodes_sampled = best_quality.nodes;

@@ -113,7 +113,9 @@ struct TrackResult {
   double spacing_px = 0;  // node spacing used (follows the object's size in the image)
   // INITIALISING frames: the verification of the pose (TRACKING frames: default, not evaluated).
   Verification verification;
-  int hypothesis = 0;  // INITIALISING frames: which start hypothesis was kept (0: the start)
+  // INITIALISING frames: which start hypothesis was kept (0: the start; 1, 2: shifted +x, -x;
+  // 3, 4: +y, -y; 5, 6: turned + and - about the line of sight; logged when not 0)
+  int hypothesis = 0;
   geometry::CameraIntrinsics intrinsics;  // the (possibly on-line estimated) intrinsics used
   // With on-line intrinsics: std of the estimate of fx, fy, cx, cy (px); zero otherwise.
   Eigen::Vector4d intrinsics_std_px = Eigen::Vector4d::Zero();
