@@ -1,7 +1,10 @@
 #include "fault_analysis.hpp"
 
 #include <algorithm>
-#include <unordered_map>
+#include <cstdint>
+#include <cstdlib>
+#include <optional>
+#include <utility>
 
 namespace vigor::test {
 
@@ -12,14 +15,30 @@ constexpr int kStopping = 3, kFault = 6;
 std::vector<ScrewSample> valid_screws(const std::vector<ScrewSample>& screws,
                                       const std::vector<JointSample>& joints,
                                       const GatewayRules& rules) {
-  std::unordered_map<int64_t, int64_t> heard;  // joint stamp -> arrival here
+  // Joint stamp -> arrival here, sorted by stamp. The probe's reader may miss a state of the
+  // 250 Hz stream; one it missed arrived as its neighbours did, shifted by the difference of
+  // the stamps (both on the control PC's clocks).
+  std::vector<std::pair<int64_t, int64_t>> heard;
   heard.reserve(joints.size());
-  for (const auto& j : joints) heard.emplace(j.stamp, j.t);
+  for (const auto& j : joints) heard.emplace_back(j.stamp, j.t);
+  std::sort(heard.begin(), heard.end());
+  auto arrival_of = [&](int64_t stamp) -> std::optional<int64_t> {
+    if (heard.empty()) return std::nullopt;
+    auto it = std::lower_bound(heard.begin(), heard.end(), std::make_pair(stamp, INT64_MIN));
+    if (it != heard.end() && it->first == stamp) return it->second;
+    // The nearest state heard, within 20 ms of the echoed one.
+    const auto* best = it != heard.end() ? &*it : nullptr;
+    if (it != heard.begin()) {
+      const auto& before = *std::prev(it);
+      if (!best || stamp - before.first < best->first - stamp) best = &before;
+    }
+    if (!best || std::abs(best->first - stamp) > 20'000'000) return std::nullopt;
+    return best->second + (stamp - best->first);
+  };
   std::vector<ScrewSample> out;
   for (const auto& s : screws) {
-    const auto it = heard.find(s.echo);
-    if (it != heard.end() &&
-        static_cast<double>(s.t - it->second) * 1e-6 <= rules.max_round_trip_ms) {
+    const auto published = arrival_of(s.echo);
+    if (published && static_cast<double>(s.t - *published) * 1e-6 <= rules.max_round_trip_ms) {
       out.push_back(s);
     }
   }

@@ -27,7 +27,8 @@ struct StopAnalysis {
 };
 
 // A screw is valid when the joint state it echoes reached the probe at most max_round_trip_ms
-// before the screw did (the gateway's own test, on the probe's host).
+// before the screw did (the gateway's own test, on the probe's host); a state the probe's
+// reader missed is placed by the nearest one it heard (within 20 ms of stamps).
 std::vector<ScrewSample> valid_screws(const std::vector<ScrewSample>& screws,
                                       const std::vector<JointSample>& joints,
                                       const GatewayRules& rules);
