@@ -16,6 +16,7 @@
 
 #include "experiment_environment.hpp"
 #include "experiment_registry.hpp"
+#include "percentile.hpp"
 #include "vigor/msg_convert/convert.hpp"
 #include "vigor/test/robot_cell.hpp"
 
@@ -52,13 +53,6 @@ struct Event {
   int64_t event_ns = 0;
   int64_t window_end_ns = 0;  // before the next run re-arms
 };
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t i = static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(i, v.size() - 1)];
-}
 
 json summarise(const std::string& cause, const std::vector<Event>& events,
                const std::vector<test::CycleRow>& rows, double goal_ms, double decel) {

@@ -20,6 +20,7 @@
 #include "experiment_environment.hpp"
 #include "experiment_registry.hpp"
 #include "fault_analysis.hpp"
+#include "percentile.hpp"
 #include "scenes.hpp"
 #include "two_host_cell.hpp"
 #include "vigor/runtime/time.hpp"
@@ -76,12 +77,6 @@ std::vector<Fault> faults() {
       {"gateway_restarted", true,
        [](auto&, auto& c) { c.kill_process(Host::kControl, "robot_gateway"); }, 500ms, none, true},
   };
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return -1;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::lround(p * static_cast<double>(v.size() - 1)))];
 }
 
 class Session {
@@ -296,14 +291,14 @@ json two_host_faults(const ExperimentOptions& options) {
     summary["runs_completed"] = completed;
     summary["stopped_runs"] = stopped;
     summary["must_stop"] = f.stops;
-    summary["stop_onset_p50_ms"] = percentile(onsets, 0.5);
-    summary["stop_onset_max_ms"] = percentile(onsets, 1.0);
+    summary["stop_onset_p50_ms"] = percentile(onsets, 0.5, -1);
+    summary["stop_onset_max_ms"] = percentile(onsets, 1.0, -1);
     summary["moved_on_stale"] = moved_on_stale;
     summary["stayed_stopped_runs"] = stayed;
     summary["at_rest_before_rearm_runs"] = at_rest;
     summary["operator_stop_delivered"] = static_cast<int>(op_ms.size());
-    summary["operator_stop_max_ms"] = percentile(op_ms, 1.0);
-    summary["rediscovery_max_s"] = percentile(rediscovery, 1.0);
+    summary["operator_stop_max_ms"] = percentile(op_ms, 1.0, -1);
+    summary["rediscovery_max_s"] = percentile(rediscovery, 1.0, -1);
     summary["converged_after_rearm"] = completed == runs && converged == runs;
     summary["converged_during_fault_runs"] = converged_during;
     summary["parameters"] = options.parameters_json();

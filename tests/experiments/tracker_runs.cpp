@@ -8,6 +8,7 @@
 #include <vigor/edge_tracker/edge_tracker.hpp>
 #include <vigor/geometry/se3.hpp>
 
+#include "percentile.hpp"
 #include "scenes.hpp"
 
 namespace vigor::experiments {
@@ -18,12 +19,6 @@ constexpr int64_t kFramePeriodNs = 40'000'000;  // 25 Hz
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5))];
 }
 
 }  // namespace

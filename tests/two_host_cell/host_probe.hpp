@@ -35,7 +35,7 @@ class HostProbe {
             const std::map<std::string, std::string>& env = {});
   ~HostProbe();
 
-  void send(const std::string& command);  // a line of vigor_cell_probe's stdin; returns its `t`
+  void send(const std::string& command);        // a line of vigor_cell_probe's stdin
   int64_t sent_at(const std::string& command);  // sends, and waits until the probe wrote it
 
   // The events of one kind ("status", "op", "health", "sent") at or after `since`.

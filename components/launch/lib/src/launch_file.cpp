@@ -179,16 +179,9 @@ void load_includes(const Ctx& c, const YAML::Node& list, LaunchFile& lf,
     for (const auto& f : including) {
       if (f == canonical) fail(c, list[i], key, "'" + path + "' includes itself");
     }
-    LaunchFile inc = load(path, c.bin_dir, including);
-    if (lf.processes.empty() && !lf.domain_id && lf.env.empty()) {
-      inc.name = lf.name;
-      inc.path = lf.path;
-      lf = std::move(inc);
-    } else {
-      const std::string name = lf.name;
-      append(lf, inc);
-      lf.name = name;
-    }
+    const std::string name = lf.name;  // append() joins the names; an include keeps this one
+    append(lf, load(path, c.bin_dir, including));
+    lf.name = name;
   }
 }
 
